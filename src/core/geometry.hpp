@@ -1,0 +1,46 @@
+// World geometry as plain data: what the physics, the LiDAR, the renderer and
+// the clearance metric all agree on. Eigen only.
+#pragma once
+
+#include "core/types.hpp"
+
+#include <string>
+#include <vector>
+
+namespace apfsim {
+
+// Indexed triangle mesh in some local frame, metres.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices_m;
+  std::vector<Eigen::Vector3i> triangles;  // counter-clockwise seen from outside
+  bool empty() const { return triangles.empty(); }
+};
+
+// A rigid obstacle: one primitive or one mesh with its pose in the world.
+// Primitives are centred on their local origin; the cylinder axis is local z.
+struct Shape {
+  enum class Kind { kBox, kCylinder, kSphere, kMesh };
+  Kind kind = Kind::kBox;
+  Vec3 box_size_m = Vec3::Ones();  // full extents (box)
+  double radius_m = 0.5;           // cylinder, sphere
+  double height_m = 1.0;           // cylinder
+  TriangleMesh mesh;               // mesh, in local frame, already scaled
+  std::string source;              // mesh file, for messages and re-rendering
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // shape frame in world
+};
+
+struct WorldGeometry {
+  bool ground = true;  // plane z = 0
+  std::vector<Shape> obstacles;
+};
+
+// An obstacle as perception reports it (one cluster of LiDAR points).
+struct PerceivedObstacle {
+  Vec3 centroid_W_m = Vec3::Zero();  // the paper's C_i
+  Vec3 nearest_W_m = Vec3::Zero();   // cluster point nearest to the sensor
+  Vec3 min_W_m = Vec3::Zero();       // axis-aligned bounding box
+  Vec3 max_W_m = Vec3::Zero();
+  int points = 0;
+};
+
+}  // namespace apfsim

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian package apfsim needs to build, test and run.
+# Idempotent: packages already installed are skipped; nothing is downloaded
+# when everything is present.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  libeigen3-dev            # core / planning / control
+  libbullet-dev            # sim: physics and rayTest
+  liburdfdom-dev           # sim: URDF parsing
+  libassimp-dev            # sim + render: meshes
+  libpcl-dev               # perception: reference Euclidean clustering
+  libembree-dev            # sim: fast LiDAR ray casting
+  libosmesa6-dev           # render: offscreen GL
+  libcairo2-dev            # render: 2D plots
+  libpng-dev               # render: PNG output
+  libyaml-cpp-dev          # scenario files
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+echo "setup: done"
