@@ -1,0 +1,121 @@
+// Scenario files: the YAML schema, its validation (once, at load) and the
+// resolved write-back. Every number has its unit in the name; every default
+// is written here and in README.md.
+#pragma once
+
+#include "core/geometry.hpp"
+#include "core/types.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apfsim::scenario {
+
+struct UavSpec {
+  std::string urdf;          // resolved absolute path; default: built-in Kopterworx
+  std::string urdf_as_written;  // "" when defaulted
+  Vec3 start_W_m = Vec3(0, 0, 2);
+  double start_yaw_rad = 0.0;
+  AxisLimits limits;         // v_max, a_max per axis
+};
+
+struct MissionSpec {
+  std::vector<Vec3> waypoints_W_m;  // flown in order from start; last is the goal
+  double goal_tolerance_m = 0.5;
+};
+
+struct ObstacleSpec {
+  Shape shape;               // pose and size; meshes loaded, scaled
+  std::string file_as_written;  // mesh only
+  double scale = 1.0;        // mesh only
+  Vec3 rpy_rad = Vec3::Zero();
+};
+
+struct SensorSpec {
+  double range_max_m = 100.0;
+  double fov_h_deg = 360.0;
+  double fov_v_deg = 30.0;
+  int channels = 16;
+  double azimuth_step_deg = 0.2;
+  double rate_hz = 10.0;
+  double noise_std_m = 0.0;
+  bool enabled = true;       // sensor.enabled: false flies blind (no scans)
+};
+
+struct ApfSpec {
+  double k_rt = 153.0;
+  double k_rr = 1720.0;
+  double d0_m = 15.0;
+  double cluster_tolerance_m = 1.0;
+  double f_threshold = 0.2;
+  std::string obstacle_point = "nearest";  // nearest | centroid
+  double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
+  double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
+  double att_max_mps = 2.0;  // khatib method only: attractive force saturation
+};
+
+struct PerceptionSpec {
+  std::string backend = "fast";  // fast | pcl
+  double ground_height_m = 0.3;  // points below this height are ground
+  double voxel_m = 0.0;          // 0 = no voxel filter
+  int min_points = 5;
+  int max_points = 1000000;
+};
+
+struct SimSpec {
+  double physics_rate_hz = 1000.0;
+  double control_rate_hz = 100.0;
+  std::string raycaster = "embree";  // embree | bullet
+};
+
+struct MpcSpec {
+  int horizon = 40;
+  double dt_first_s = 0.01;
+  double dt_rest_s = 0.2;
+  double q_position = 1000.0;
+  double q_velocity = 0.0;
+  double r_snap = 1e-3;
+  Vec3 j_max_mps3 = Vec3::Constant(8.0);
+  Vec3 s_max_mps4 = Vec3::Constant(40.0);
+};
+
+struct Scenario {
+  std::string path;          // the file as given
+  std::string dir;           // its directory (relative paths resolve here)
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  std::optional<double> time_limit_s;  // default 3 x planned duration + 30
+  UavSpec uav;
+  MissionSpec mission;
+  bool ground = true;
+  std::vector<ObstacleSpec> obstacles;
+  SensorSpec sensor;
+  ApfSpec apf;
+  PerceptionSpec perception;
+  SimSpec sim;
+  MpcSpec mpc;
+
+  WorldGeometry world() const;
+  const Vec3& goal_W_m() const { return mission.waypoints_W_m.back(); }
+};
+
+// An override "a.b.c=value" (value parsed as YAML) applied before validation.
+struct Override {
+  std::string key;
+  std::string value;
+};
+
+// Parses "key=value"; false with a message if malformed.
+bool parse_override(const std::string& text, Override* out, std::string* error);
+
+// Loads and validates. On failure the Status message is one line:
+// "<file>: <key.path>: <problem>".
+Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out);
+
+// The scenario with every default filled in, as YAML that load_scenario
+// accepts and that reproduces the run exactly.
+std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_time_limit_s);
+
+}  // namespace apfsim::scenario

@@ -1,0 +1,23 @@
+// Exact distances from a point to obstacle surfaces (plain Eigen), for the
+// min_clearance metric and for checking that starts/waypoints are not inside
+// obstacles. Signed for primitives (negative inside); meshes give the
+// unsigned distance to the nearest triangle (and `inside` by ray parity when
+// the mesh is closed).
+#pragma once
+
+#include "core/geometry.hpp"
+
+namespace apfsim::sim {
+
+// Signed distance from p_W to the surface of a shape (m). For meshes, the
+// distance is negative when the point is inside a closed mesh.
+double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m);
+
+// Minimum over all obstacles (ground excluded); +inf with no obstacles.
+// `index` (optional) receives the nearest obstacle index.
+double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, int* index = nullptr);
+
+// Closest point on triangle (a, b, c) to p.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace apfsim::sim

@@ -1,0 +1,36 @@
+// Ray casting back ends for the simulated LiDAR: one virtual call casts a
+// whole scan.
+#pragma once
+
+#include "core/types.hpp"
+
+#include <vector>
+
+namespace apfsim::sim {
+
+// What a ray hit: an obstacle index (>= 0, index into WorldGeometry::obstacles
+// or the Bullet object's user index), the ground, or nothing.
+constexpr int kHitGround = -1;
+constexpr int kNoHit = -2;
+
+// Result of one cast, one entry per ray (same order as the directions).
+struct RayHits {
+  std::vector<float> range_m;  // distance to the first hit; +infinity for a miss
+  std::vector<int> object;     // obstacle index, kHitGround or kNoHit
+};
+
+class RayCaster {
+ public:
+  virtual ~RayCaster() = default;
+
+  // Casts every unit direction dirs_S[i] (sensor frame), rotated into the world
+  // by R_WS, from origin_W_m. A ray that hits nothing within range_max_m is a
+  // miss. `out` is resized to dirs_S.size(). Not thread-safe (scratch buffers
+  // are reused between calls): use one caster per thread.
+  virtual void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
+                    double range_max_m, RayHits* out) = 0;
+
+  virtual const char* name() const = 0;
+};
+
+}  // namespace apfsim::sim

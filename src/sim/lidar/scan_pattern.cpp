@@ -1,0 +1,64 @@
+#include "sim/lidar/scan_pattern.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace apfsim::sim {
+
+Status validate(const LidarConfig& c) {
+  auto bad = [](const std::string& m) { return Status::Error(Status::Code::kInvalidInput, m); };
+  if (!(std::isfinite(c.range_max_m) && c.range_max_m > 0.0)) return bad("range_max_m must be > 0");
+  if (!(c.fov_h_deg > 0.0 && c.fov_h_deg <= 360.0)) return bad("fov_h_deg must be in (0, 360]");
+  if (!(c.fov_v_deg >= 0.0 && c.fov_v_deg < 180.0)) return bad("fov_v_deg must be in [0, 180)");
+  if (c.channels < 1) return bad("channels must be >= 1");
+  if (!(std::isfinite(c.azimuth_step_deg) && c.azimuth_step_deg > 0.0 && c.azimuth_step_deg <= 360.0)) {
+    return bad("azimuth_step_deg must be in (0, 360]");
+  }
+  if (!(std::isfinite(c.rate_hz) && c.rate_hz > 0.0)) return bad("rate_hz must be > 0");
+  if (!(std::isfinite(c.noise_std_m) && c.noise_std_m >= 0.0)) return bad("noise_std_m must be >= 0");
+  const double columns = c.fov_h_deg / c.azimuth_step_deg;
+  if (columns * c.channels > 1e8) return bad("scan pattern has more than 1e8 rays");
+  return Status::Ok();
+}
+
+ScanPattern::ScanPattern(const LidarConfig& c) {
+  const Status s = validate(c);
+  if (!s.ok()) throw std::invalid_argument("LidarConfig: " + s.message);
+
+  channels_ = c.channels;
+  elevation_deg_.resize(static_cast<size_t>(channels_));
+  for (int ch = 0; ch < channels_; ++ch) {
+    elevation_deg_[static_cast<size_t>(ch)] =
+        channels_ == 1 ? 0.0 : -0.5 * c.fov_v_deg + ch * c.fov_v_deg / (channels_ - 1);
+  }
+
+  // A tiny relative slack so that 30 / 0.2 counts as exactly 150 steps.
+  constexpr double kSlack = 1e-9;
+  if (c.fov_h_deg >= 360.0) {
+    columns_ = std::max(1, static_cast<int>(std::lround(360.0 / c.azimuth_step_deg)));
+    azimuth_deg_.resize(static_cast<size_t>(columns_));
+    for (int col = 0; col < columns_; ++col) {
+      azimuth_deg_[static_cast<size_t>(col)] = -180.0 + col * c.azimuth_step_deg;
+    }
+  } else {
+    columns_ = static_cast<int>(std::floor(c.fov_h_deg / c.azimuth_step_deg * (1.0 + kSlack))) + 1;
+    azimuth_deg_.resize(static_cast<size_t>(columns_));
+    const double start = -0.5 * (columns_ - 1) * c.azimuth_step_deg;
+    for (int col = 0; col < columns_; ++col) {
+      azimuth_deg_[static_cast<size_t>(col)] = start + col * c.azimuth_step_deg;
+    }
+  }
+
+  directions_S_.resize(static_cast<size_t>(rays()));
+  const double deg = kPi / 180.0;
+  for (int col = 0; col < columns_; ++col) {
+    const double az = azimuth_deg_[static_cast<size_t>(col)] * deg;
+    for (int ch = 0; ch < channels_; ++ch) {
+      const double el = elevation_deg_[static_cast<size_t>(ch)] * deg;
+      directions_S_[static_cast<size_t>(col * channels_ + ch)] =
+          Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+    }
+  }
+}
+
+}  // namespace apfsim::sim

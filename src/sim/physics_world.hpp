@@ -1,0 +1,70 @@
+// The Bullet world: static obstacles and ground, and the quadcopter as one
+// rigid body built from the URDF's inertial and collision data. Rotors are
+// first-order motors whose thrust acts along body +z at the rotor hub; rotor
+// drag gives the yaw reaction torque; linear air drag acts at the CoM.
+// Bullet types stay behind this interface.
+#pragma once
+
+#include "core/geometry.hpp"
+#include "core/types.hpp"
+#include "sim/vehicle_model.hpp"
+
+#include <memory>
+#include <vector>
+
+class btCollisionWorld;
+
+namespace apfsim::sim {
+
+struct PhysicsConfig {
+  double rate_hz = 1000.0;  // physics step rate; an integer multiple of the control rate
+};
+
+struct ContactInfo {
+  bool in_contact = false;
+  int obstacle_index = -2;  // -1: ground, >= 0: world obstacle, -2: none
+  Vec3 p_W_m = Vec3::Zero();
+};
+
+class PhysicsWorld {
+ public:
+  PhysicsWorld(const VehicleModel& vehicle, const WorldGeometry& world, const PhysicsConfig& config);
+  ~PhysicsWorld();
+  PhysicsWorld(const PhysicsWorld&) = delete;
+  PhysicsWorld& operator=(const PhysicsWorld&) = delete;
+
+  // Vehicle at rest at p_W_m with yaw, level, rotors spinning at hover thrust.
+  void reset(const Vec3& p_W_m, double yaw_rad);
+
+  // Commanded thrust per rotor, N (clamped to [0, thrust_max]).
+  void set_rotor_commands(const std::vector<double>& thrust_cmd_N);
+
+  // Advances one physics step of 1/rate_hz.
+  void step();
+
+  VehicleState state() const;
+  const std::vector<double>& rotor_thrusts_N() const { return thrust_N_; }
+  double time_s() const { return time_s_; }
+  double dt_s() const { return dt_s_; }
+  double hover_thrust_per_rotor_N() const;
+
+  // Contact between the vehicle and anything, as of the last step.
+  ContactInfo contact() const;
+
+  // Static world for ray casting (the LiDAR's Bullet back end). The vehicle
+  // body is in it too, on its own collision group: filter it out.
+  const btCollisionWorld* collision_world() const;
+  int vehicle_user_index() const { return kVehicleIndex; }
+  static constexpr int kVehicleIndex = -100;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  VehicleParams params_;
+  std::vector<double> cmd_N_;
+  std::vector<double> thrust_N_;
+  double dt_s_;
+  double time_s_ = 0.0;
+};
+
+}  // namespace apfsim::sim
