@@ -64,7 +64,7 @@ for sy in (-1, 1):
     box(0, sy * 0.22, -0.205, 0.75, 0.035, 0.035)        # skid
     for sx in (-1, 1):
         box(sx * 0.16, sy * 0.18, -0.12, 0.03, 0.03, 0.17)  # leg
-cylinder(0, 0, 0.155, 0.052, 0.072)                     # VLP-16 (Ø103 mm x 72 mm)
+cylinder(0, 0, 0.189, 0.052, 0.072)                     # VLP-16 (Ø103 mm x 72 mm)
 
 out = os.path.join(os.path.dirname(__file__), "..", "assets", "kopterworx", "meshes", "frame.obj")
 with open(out, "w") as f:

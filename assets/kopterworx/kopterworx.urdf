@@ -62,6 +62,6 @@
   </joint>
   <joint name="lidar_joint" type="fixed">
     <parent link="base_link"/><child link="lidar"/>
-    <origin xyz="0 0 0.155" rpy="0 0 0"/>
+    <origin xyz="0 0 0.189" rpy="0 0 0"/>
   </joint>
 </robot>

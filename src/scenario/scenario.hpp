@@ -73,10 +73,10 @@ struct MpcSpec {
   int horizon = 40;
   double dt_first_s = 0.01;
   double dt_rest_s = 0.2;
-  double q_position = 1000.0;
+  double q_position = 1.0;
   double q_velocity = 0.0;
-  double r_snap = 1e-3;
-  Vec3 j_max_mps3 = Vec3::Constant(8.0);
+  double r_snap = 1e-4;
+  Vec3 j_max_mps3 = Vec3::Constant(10.0);
   Vec3 s_max_mps4 = Vec3::Constant(40.0);
 };
 

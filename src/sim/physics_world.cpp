@@ -171,5 +171,6 @@ ContactInfo PhysicsWorld::contact() const {
 }
 
 const btCollisionWorld* PhysicsWorld::collision_world() const { return &impl_->world; }
+const btCollisionObject* PhysicsWorld::vehicle_object() const { return impl_->body.get(); }
 
 }  // namespace apfsim::sim

@@ -13,6 +13,7 @@
 #include <vector>
 
 class btCollisionWorld;
+class btCollisionObject;
 
 namespace apfsim::sim {
 
@@ -54,6 +55,7 @@ class PhysicsWorld {
   // Static world for ray casting (the LiDAR's Bullet back end). The vehicle
   // body is in it too, on its own collision group: filter it out.
   const btCollisionWorld* collision_world() const;
+  const btCollisionObject* vehicle_object() const;
   int vehicle_user_index() const { return kVehicleIndex; }
   static constexpr int kVehicleIndex = -100;
 

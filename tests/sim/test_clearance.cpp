@@ -1,0 +1,68 @@
+#include "sim/clearance.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace apfsim;
+
+namespace {
+Shape box(const Vec3& size, const Vec3& xyz, double yaw = 0) {
+  Shape s;
+  s.kind = Shape::Kind::kBox;
+  s.box_size_m = size;
+  s.X_WS = Eigen::Translation3d(xyz) * Eigen::AngleAxisd(yaw, Vec3::UnitZ());
+  return s;
+}
+}  // namespace
+
+TEST(Clearance, BoxFaceEdgeCornerAndInside) {
+  const Shape b = box(Vec3(2, 4, 6), Vec3(10, 0, 3));
+  EXPECT_NEAR(sim::distance_to_shape_m(b, Vec3(0, 0, 3)), 9.0, 1e-12);          // face
+  EXPECT_NEAR(sim::distance_to_shape_m(b, Vec3(14, 5, 3)), std::hypot(3, 3), 1e-12);  // edge
+  EXPECT_NEAR(sim::distance_to_shape_m(b, Vec3(12, 3, 7)), std::sqrt(3.0), 1e-12);    // corner
+  EXPECT_NEAR(sim::distance_to_shape_m(b, Vec3(10, 0, 3)), -1.0, 1e-12);        // centre: inside by 1 m
+}
+
+TEST(Clearance, RotatedBox) {
+  const Shape b = box(Vec3(2, 2, 2), Vec3(0, 0, 0), kPi / 4);
+  // Along x the rotated square's corner is at sqrt(2).
+  EXPECT_NEAR(sim::distance_to_shape_m(b, Vec3(3, 0, 0)), 3 - std::sqrt(2.0), 1e-12);
+}
+
+TEST(Clearance, CylinderAndSphere) {
+  Shape c;
+  c.kind = Shape::Kind::kCylinder;
+  c.radius_m = 0.5;
+  c.height_m = 6;
+  c.X_WS = Eigen::Isometry3d(Eigen::Translation3d(5, 3, 3));
+  EXPECT_NEAR(sim::distance_to_shape_m(c, Vec3(5, 0, 3)), 2.5, 1e-12);
+  EXPECT_NEAR(sim::distance_to_shape_m(c, Vec3(5, 3, 10)), 4.0, 1e-12);  // top cap at z = 6
+  EXPECT_NEAR(sim::distance_to_shape_m(c, Vec3(5, 4.5, 8)), std::hypot(1.0, 2.0), 1e-12);
+  Shape s;
+  s.kind = Shape::Kind::kSphere;
+  s.radius_m = 1;
+  s.X_WS = Eigen::Isometry3d(Eigen::Translation3d(8, -2, 2));
+  EXPECT_NEAR(sim::distance_to_shape_m(s, Vec3(8, 2, 2)), 3.0, 1e-12);
+}
+
+TEST(Clearance, MeshMatchesTheBoxItTessellates) {
+  // A closed unit cube as a mesh, checked against the analytic box.
+  Shape m;
+  m.kind = Shape::Kind::kMesh;
+  for (int i = 0; i < 8; ++i) m.mesh.vertices_m.emplace_back(i & 1 ? 0.5f : -0.5f, i & 2 ? 0.5f : -0.5f, i & 4 ? 0.5f : -0.5f);
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (auto& f : q) {
+    m.mesh.triangles.emplace_back(f[0], f[1], f[2]);
+    m.mesh.triangles.emplace_back(f[0], f[2], f[3]);
+  }
+  const Shape b = box(Vec3(1, 1, 1), Vec3::Zero());
+  for (const Vec3& p : {Vec3(2, 0, 0), Vec3(1, 1, 1), Vec3(0.2, -3, 0.4), Vec3(0.1, 0.2, 0.1)}) {
+    EXPECT_NEAR(sim::distance_to_shape_m(m, p), sim::distance_to_shape_m(b, p), 1e-6) << p.transpose();
+  }
+}
+
+TEST(Clearance, NoObstaclesIsInfinite) {
+  WorldGeometry w;
+  int idx = 7;
+  EXPECT_TRUE(std::isinf(sim::distance_to_obstacles_m(w, Vec3::Zero(), &idx)));
+  EXPECT_EQ(idx, -1);
+}
