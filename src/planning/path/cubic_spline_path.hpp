@@ -1,0 +1,68 @@
+// Geometric path for apfsim: a C2 natural cubic spline through a list of
+// points, parameterised by s with knots at the cumulative chord length.
+//
+//   * knots s_0 = 0, s_k = s_{k-1} + |p_k - p_{k-1}|, L = s_n (total chord
+//     length). s is NOT arc length in general (it is for two points: the
+//     path is then the exact straight line with |dq/ds| = 1).
+//   * natural end conditions: q''(0) = q''(L) = 0.
+//   * consecutive duplicates (closer than kDuplicateTolerance_m) are dropped;
+//     one distinct point gives a zero-length path that stays at the point.
+//
+// Evaluation clamps s to [0, L]; position(0) and position(L) return the first
+// and last fitted points bit-exactly.
+#pragma once
+
+#include "core/types.hpp"
+
+#include <array>
+#include <vector>
+
+namespace apfsim::planning {
+
+class CubicSplinePath {
+ public:
+  // Consecutive input points closer than this are treated as one point.
+  static constexpr double kDuplicateTolerance_m = 1e-9;
+
+  CubicSplinePath() = default;
+
+  // Fits the spline through points_W_m (start first). Fails (out untouched)
+  // on an empty list, a non-finite coordinate or a null `out`.
+  static Status fit(const std::vector<Vec3>& points_W_m, CubicSplinePath* out);
+
+  // Parameter range [0, L] (sum of chord lengths of the distinct points).
+  double length_m() const { return knots_.empty() ? 0.0 : knots_.back(); }
+  // True geometric arc length of the curve (Gauss-Legendre quadrature).
+  double arc_length_m() const;
+
+  Vec3 position(double s) const;
+  Vec3 d1(double s) const;  // dq/ds
+  Vec3 d2(double s) const;  // d2q/ds2
+  Vec3 d3(double s) const;  // d3q/ds3 (piecewise constant)
+  // Position and the first two derivatives in one segment lookup.
+  void eval(double s, Vec3* q, Vec3* dq, Vec3* ddq) const;
+
+  // Euclidean distance from p to the nearest point of the curve: dense
+  // sampling of every segment, then a safeguarded Newton refinement of each
+  // sampled local minimum (accurate to ~1e-9 m). `s_nearest` optional.
+  double distance_to_path_m(const Vec3& p, double* s_nearest = nullptr) const;
+
+  const std::vector<double>& knots_m() const { return knots_; }
+  const std::vector<Vec3>& points_m() const { return points_; }  // deduplicated
+  int num_segments() const { return static_cast<int>(segments_.size()); }
+  bool empty() const { return points_.empty(); }
+
+ private:
+  // q(s) = c[0] + c[1] t + c[2] t^2 + c[3] t^3 with t = s - knots_[k].
+  struct Segment {
+    std::array<Vec3, 4> c;
+  };
+
+  int segment_index(double s) const;  // s already clamped
+
+  std::vector<Vec3> points_;
+  std::vector<double> knots_;
+  std::vector<Segment> segments_;
+};
+
+}  // namespace apfsim::planning

@@ -1,0 +1,7 @@
+// Umbrella header of the planning layer.
+#pragma once
+
+#include "planning/apf/apf_forces.hpp"
+#include "planning/path/cubic_spline_path.hpp"
+#include "planning/toppra/toppra.hpp"
+#include "planning/toppra/trajectory.hpp"
