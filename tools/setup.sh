@@ -15,6 +15,7 @@ PACKAGES=(
   libosmesa6-dev           # render: offscreen GL
   libcairo2-dev            # render: 2D plots
   libpng-dev               # render: PNG output
+  fonts-dejavu-core        # render: plot labels (cairo "DejaVu Sans")
   libyaml-cpp-dev          # scenario files
   libgtest-dev libgmock-dev
   libbenchmark-dev
