@@ -1,7 +1,7 @@
 # One folder per layer; each defines its own test executables (registered
 # with gtest_discover_tests) and its Google Benchmark targets (bench_*).
 include(GoogleTest)
-foreach(layer core planning control perception sim render scenario app)
+foreach(layer core planning control lidar perception sim render scenario app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

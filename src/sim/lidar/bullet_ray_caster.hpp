@@ -1,4 +1,5 @@
-// Reference ray caster: Bullet's btCollisionWorld::rayTest, one ray at a time.
+// Reference ray caster: Bullet's btCollisionWorld::rayTest, one ray at a time,
+// with a ClosestRayResultCallback.
 #pragma once
 
 #include "sim/lidar/ray_caster.hpp"
@@ -10,11 +11,28 @@ namespace apfsim::sim {
 
 class BulletRayCaster final : public RayCaster {
  public:
+  // How the ray meets each candidate object that Bullet's broadphase finds.
+  enum class Narrowphase {
+    // Bullet's own per-object ray test. For convex shapes this is an
+    // iterative convex cast (btSubsimplexConvexCast by default, "approximate"
+    // per Bullet's docs): on BulletStaticGeometry's margin-0 primitives and
+    // its 1 km ground box it is off by 1-10 cm on curved/grazing hits and by
+    // up to metres on the ground at grazing angles (see tests/lidar).
+    kBullet,
+    // Closed-form ray tests, in double, on the Bullet shapes' own parameters
+    // (btBoxShape half extents, btSphereShape radius, btCylinderShape radius
+    // and half height, btStaticPlaneShape) and world transforms; every other
+    // shape (btBvhTriangleMeshShape: Bullet's exact triangle ray test) goes to
+    // Bullet's ray test. Broadphase, filtering and the closest-hit logic stay
+    // Bullet's.
+    kExact,
+  };
+
   struct Options {
-    // Ray-vs-convex algorithm: Bullet's default is btSubsimplexConvexCast
-    // ("approximate but faster"); the GJK convex cast is more accurate on
-    // curved primitives. See tests/lidar for the measured errors.
-    bool use_gjk_convex_cast = true;
+    Narrowphase narrowphase = Narrowphase::kExact;
+    // kBullet only: use btGjkConvexCast instead of btSubsimplexConvexCast
+    // (it misses margin-0 boxes entirely).
+    bool use_gjk_convex_cast = false;
     // Objects the rays pass through (e.g. the vehicle's own body), or nullptr.
     const btCollisionObject* ignore = nullptr;
   };

@@ -1,0 +1,371 @@
+#include "perception/clustering.hpp"
+
+#include "perception/internal/pcl_clustering.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+
+namespace apfsim::perception {
+
+namespace {
+
+// Squared distance exactly as FLANN's L2_Simple<float> computes it for PCL's
+// KdTreeFLANN (accumulate dx^2, dy^2, dz^2 in float, in that order). This
+// file is compiled with -ffp-contract=off so no FMA changes the rounding.
+inline float dist2_flann(const float* a, const float* b) {
+  float d = 0.0f;
+  const float dx = a[0] - b[0];
+  d += dx * dx;
+  const float dy = a[1] - b[1];
+  d += dy * dy;
+  const float dz = a[2] - b[2];
+  d += dz * dz;
+  return d;
+}
+
+// LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.
+void radix_sort(std::vector<std::uint64_t>* keys, std::vector<int>* values, int bits) {
+  constexpr int kDigit = 11;
+  constexpr size_t kBuckets = size_t{1} << kDigit;
+  const size_t n = keys->size();
+  std::vector<std::uint64_t> k2(n);
+  std::vector<int> v2(n);
+  std::vector<size_t> count(kBuckets);
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::fill(count.begin(), count.end(), 0);
+    for (size_t i = 0; i < n; ++i) ++count[((*keys)[i] >> shift) & (kBuckets - 1)];
+    size_t sum = 0;
+    for (auto& c : count) {
+      const size_t t = c;
+      c = sum;
+      sum += t;
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const size_t b = ((*keys)[i] >> shift) & (kBuckets - 1);
+      k2[count[b]] = (*keys)[i];
+      v2[count[b]] = (*values)[i];
+      ++count[b];
+    }
+    keys->swap(k2);
+    values->swap(v2);
+  }
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[static_cast<size_t>(x)] != x) {
+      const int p = parent[static_cast<size_t>(x)];
+      parent[static_cast<size_t>(x)] = parent[static_cast<size_t>(p)];  // path halving
+      x = parent[static_cast<size_t>(x)];
+    }
+    return x;
+  }
+  void unite_roots(int ra, int rb) {
+    if (ra < rb) std::swap(ra, rb);
+    parent[static_cast<size_t>(ra)] = rb;
+  }
+};
+
+// Groups point indices into clusters by component label, dropping components
+// outside [min_points, max_points]; clusters ordered by smallest index.
+template <typename LabelOf>
+std::vector<std::vector<int>> collect(size_t n, size_t labels, LabelOf label_of, size_t min_points,
+                                      size_t max_points) {
+  std::vector<size_t> size(labels, 0);
+  for (size_t i = 0; i < n; ++i) ++size[static_cast<size_t>(label_of(i))];
+  std::vector<int> cluster_of(labels, -1);
+  std::vector<std::vector<int>> out;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t l = static_cast<size_t>(label_of(i));
+    if (size[l] < min_points || size[l] > max_points) continue;
+    if (cluster_of[l] < 0) {
+      cluster_of[l] = static_cast<int>(out.size());
+      out.emplace_back();
+      out.back().reserve(size[l]);
+    }
+    out[static_cast<size_t>(cluster_of[l])].push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+// Cell coordinates c = floor(p * inv_cell) (grid anchored at the world
+// origin), shifted by their minimum and by `pad`, packed into one key
+// x + X (y + Y z) (X, Y, Z include `pad` empty cells on both sides); then
+// (key, point index) radix-sorted. False if the grid needs more than 62 bits.
+bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int pad, std::vector<std::uint64_t>* keys,
+               std::vector<int>* order, std::array<std::uint64_t, 3>* dims_out = nullptr) {
+  const size_t n = points.size();
+  std::vector<std::array<std::int64_t, 3>> cell(n);
+  std::array<std::int64_t, 3> lo{}, hi{};
+  lo.fill(std::numeric_limits<std::int64_t>::max());
+  hi.fill(std::numeric_limits<std::int64_t>::min());
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t k = 0; k < 3; ++k) {
+      const double c = std::floor(static_cast<double>(points[i][static_cast<int>(k)]) * inv_cell);
+      // Bounded so that the rounding of p * inv_cell stays below 1e-7 cells.
+      if (!(std::abs(c) < 1.0e9)) return false;
+      cell[i][k] = static_cast<std::int64_t>(c);
+      lo[k] = std::min(lo[k], cell[i][k]);
+      hi[k] = std::max(hi[k], cell[i][k]);
+    }
+  }
+  std::array<std::uint64_t, 3> dims{};
+  double total = 1.0;
+  for (size_t k = 0; k < 3; ++k) {
+    const double span = static_cast<double>(hi[k] - lo[k]) + 1.0 + 2.0 * pad;
+    if (!(span < 4.0e9)) return false;
+    dims[k] = static_cast<std::uint64_t>(span);
+    total *= span;
+  }
+  if (!(total < 4.0e18)) return false;
+  int bits = 1;
+  while (bits < 63 && static_cast<double>(std::uint64_t{1} << bits) < total) ++bits;
+  const std::uint64_t X = dims[0], XY = dims[0] * dims[1];
+  keys->resize(n);
+  order->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    std::array<std::uint64_t, 3> c{};
+    for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(cell[i][k] - lo[k] + pad);
+    (*keys)[i] = c[0] + X * c[1] + XY * c[2];
+    (*order)[i] = static_cast<int>(i);
+  }
+  radix_sort(keys, order, bits);
+  if (dims_out) *dims_out = dims;
+  return true;
+}
+
+// The fast back end. Cells have edge s = tol / sqrt(3) * (1 - 1e-4), so any
+// two points of one cell are closer than tol (always neighbours, with a wide
+// margin over float rounding) and a neighbour can be at most 2 cells away per
+// axis. Points are sorted by cell key (radix sort); cells are the nodes of a
+// union-find. Neighbouring cells in the half-space "after" a cell lie in 12
+// rows of 5 consecutive keys plus the next 2 keys of the cell's own row; each
+// row is found with a pointer that only moves forward while the cells are
+// visited in key order (no hashing, no binary search). A cell pair is joined
+// without looking at points if the AABBs are surely within tol, skipped if
+// surely apart, otherwise on the first point pair passing PCL's exact test.
+// Returns false (caller falls back to PCL) if |p| / cell exceeds 1e9 or the
+// grid does not fit 62 bits.
+bool fast_clusters(const std::vector<Eigen::Vector3f>& points, float tol_f, size_t min_points, size_t max_points,
+                   std::vector<std::vector<int>>* out) {
+  const size_t n = points.size();
+  const float r2 = static_cast<float>(static_cast<double>(tol_f) * static_cast<double>(tol_f));
+  if (!(r2 > 0.0f)) {
+    // PCL finds no neighbour at all (not even the query point itself).
+    *out = collect(n, n, [](size_t i) { return i; }, min_points, max_points);
+    return true;
+  }
+  const double r2d = static_cast<double>(r2);
+  const double cell = static_cast<double>(tol_f) / std::sqrt(3.0) * (1.0 - 1e-4);
+  const double inv = 1.0 / cell;
+
+  std::vector<std::uint64_t> keys;
+  std::vector<int> order;
+  std::array<std::uint64_t, 3> dims{};
+  if (!cell_keys(points, inv, 2, &keys, &order, &dims)) return false;
+  const std::uint64_t X = dims[0];
+  const std::uint64_t XY = dims[0] * dims[1];
+
+  // Cells: [start[c], start[c + 1]) in sorted order; points copied in that order.
+  std::vector<std::uint64_t> cell_key;
+  std::vector<int> start;
+  std::vector<float> pts(3 * n);
+  std::vector<int> cell_of_point(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || keys[k] != keys[k - 1]) {
+      cell_key.push_back(keys[k]);
+      start.push_back(static_cast<int>(k));
+    }
+    const auto& p = points[static_cast<size_t>(order[k])];
+    pts[3 * k] = p.x();
+    pts[3 * k + 1] = p.y();
+    pts[3 * k + 2] = p.z();
+    cell_of_point[static_cast<size_t>(order[k])] = static_cast<int>(cell_key.size() - 1);
+  }
+  const size_t cells = cell_key.size();
+  start.push_back(static_cast<int>(n));
+
+  std::vector<float> box(6 * cells);  // lo xyz, hi xyz
+  for (size_t c = 0; c < cells; ++c) {
+    float* b = &box[6 * c];
+    for (int a = 0; a < 3; ++a) {
+      b[a] = std::numeric_limits<float>::infinity();
+      b[3 + a] = -std::numeric_limits<float>::infinity();
+    }
+    for (int k = start[c]; k < start[c + 1]; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        const float v = pts[3 * static_cast<size_t>(k) + static_cast<size_t>(a)];
+        b[a] = std::min(b[a], v);
+        b[3 + a] = std::max(b[3 + a], v);
+      }
+    }
+  }
+
+  UnionFind uf(cells);
+  const double far2 = r2d * (1.0 + 1e-5);
+  const double near2 = r2d * (1.0 - 1e-5);
+  auto try_join = [&](size_t a, size_t b) {
+    const int ra = uf.find(static_cast<int>(a));
+    const int rb = uf.find(static_cast<int>(b));
+    if (ra == rb) return;
+    const float* ba = &box[6 * a];
+    const float* bb = &box[6 * b];
+    double gap2 = 0.0, span2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double g = std::max({0.0, static_cast<double>(bb[k]) - ba[3 + k], static_cast<double>(ba[k]) - bb[3 + k]});
+      const double s = std::max(static_cast<double>(bb[3 + k]) - ba[k], static_cast<double>(ba[3 + k]) - bb[k]);
+      gap2 += g * g;
+      span2 += s * s;
+    }
+    if (gap2 > far2) return;
+    if (span2 < near2) {
+      uf.unite_roots(ra, rb);
+      return;
+    }
+    for (int i = start[a]; i < start[a + 1]; ++i) {
+      const float* pi = &pts[3 * static_cast<size_t>(i)];
+      for (int j = start[b]; j < start[b + 1]; ++j) {
+        if (dist2_flann(pi, &pts[3 * static_cast<size_t>(j)]) < r2) {
+          uf.unite_roots(ra, rb);
+          return;
+        }
+      }
+    }
+  };
+
+  // Half-space neighbour rows: (dy, dz) with dz > 0, or dz == 0 and dy > 0.
+  std::vector<std::uint64_t> row_offset;
+  for (int dz = 0; dz <= 2; ++dz) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      if (dz == 0 && dy <= 0) continue;
+      // Unsigned wrap-around is intended: keys stay in range thanks to the padding.
+      row_offset.push_back(static_cast<std::uint64_t>(dz) * XY + static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) * X);
+    }
+  }
+  std::vector<size_t> row_ptr(row_offset.size(), 0);
+  for (size_t c = 0; c < cells; ++c) {
+    const std::uint64_t key = cell_key[c];
+    for (size_t q = c + 1; q < cells && cell_key[q] <= key + 2; ++q) try_join(c, q);
+    for (size_t r = 0; r < row_offset.size(); ++r) {
+      const std::uint64_t first = key + row_offset[r] - 2;
+      size_t& p = row_ptr[r];
+      while (p < cells && cell_key[p] < first) ++p;
+      for (size_t q = p; q < cells && cell_key[q] <= first + 4; ++q) try_join(c, q);
+    }
+  }
+
+  *out = collect(n, cells, [&](size_t i) { return uf.find(cell_of_point[i]); }, min_points, max_points);
+  return true;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W, const ClusteringConfig& config) {
+  std::vector<Eigen::Vector3f> kept;
+  kept.reserve(points_W.size());
+  const float zmin = static_cast<float>(config.ground_height_m);
+  for (const auto& p : points_W) {
+    if (!p.allFinite()) continue;
+    if (config.ground_removal && p.z() < zmin) continue;
+    kept.push_back(p);
+  }
+  if (!(config.voxel_m > 0.0) || !std::isfinite(config.voxel_m) || kept.empty()) return kept;
+
+  // Voxel filter: cell = floor(p / voxel_m); centroid per cell; cells in order
+  // of their first point. Cells are grouped by a radix sort of packed keys
+  // (stable, so each cell's points stay in input order).
+  const double inv = 1.0 / config.voxel_m;
+  std::vector<std::uint64_t> keys;
+  std::vector<int> order;
+  if (!cell_keys(kept, inv, 0, &keys, &order)) {
+    // Extent / voxel ratio beyond 2^62 cells: fall back to sorting coordinates.
+    std::vector<std::array<double, 3>> cell(kept.size());
+    for (size_t i = 0; i < kept.size(); ++i) {
+      for (int k = 0; k < 3; ++k) cell[i][static_cast<size_t>(k)] = std::floor(static_cast<double>(kept[i][k]) * inv);
+    }
+    order.resize(kept.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell[static_cast<size_t>(a)] < cell[static_cast<size_t>(b)]; });
+    keys.resize(kept.size());
+    std::uint64_t id = 0;
+    for (size_t k = 0; k < order.size(); ++k) {
+      if (k > 0 && cell[static_cast<size_t>(order[k])] != cell[static_cast<size_t>(order[k - 1])]) ++id;
+      keys[k] = id;
+    }
+  }
+  std::vector<std::pair<int, Eigen::Vector3f>> voxels;  // (first index, centroid)
+  for (size_t i = 0; i < order.size();) {
+    size_t j = i;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    while (j < order.size() && keys[j] == keys[i]) {
+      sum += kept[static_cast<size_t>(order[j])].cast<double>();
+      ++j;
+    }
+    voxels.emplace_back(order[i], (sum / static_cast<double>(j - i)).cast<float>());
+    i = j;
+  }
+  std::sort(voxels.begin(), voxels.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector3f> out;
+  out.reserve(voxels.size());
+  for (const auto& v : voxels) out.push_back(v.second);
+  return out;
+}
+
+std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector3f>& points, double tolerance_m,
+                                                 int min_points, int max_points, ClusteringBackend backend) {
+  const float tol_f = static_cast<float>(tolerance_m);
+  if (!(tol_f > 0.0f) || !std::isfinite(tol_f) || points.empty() || max_points < 0) return {};
+  const auto min_p = static_cast<unsigned>(std::max(0, min_points));
+  const auto max_p = static_cast<unsigned>(max_points);
+  for (const auto& p : points) {
+    if (!p.allFinite()) return {};  // precondition violated (preprocess removes these)
+  }
+  if (backend == ClusteringBackend::kFast) {
+    std::vector<std::vector<int>> out;
+    if (fast_clusters(points, tol_f, min_p, max_p, &out)) return out;
+    // Grid too large for 62-bit keys (absurd extent / tolerance ratio).
+  }
+  return internal::pcl_euclidean_clusters(points, tol_f, min_p, max_p);
+}
+
+PerceivedObstacle summarize(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
+                            const Vec3& sensor_W_m) {
+  PerceivedObstacle o;
+  o.points = static_cast<int>(indices.size());
+  if (indices.empty()) return o;
+  Vec3 sum = Vec3::Zero();
+  o.min_W_m = Vec3::Constant(std::numeric_limits<double>::infinity());
+  o.max_W_m = -o.min_W_m;
+  double best = std::numeric_limits<double>::infinity();
+  for (int i : indices) {
+    const Vec3 p = points[static_cast<size_t>(i)].cast<double>();
+    sum += p;
+    o.min_W_m = o.min_W_m.cwiseMin(p);
+    o.max_W_m = o.max_W_m.cwiseMax(p);
+    const double d2 = (p - sensor_W_m).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      o.nearest_W_m = p;
+    }
+  }
+  o.centroid_W_m = sum / static_cast<double>(indices.size());
+  return o;
+}
+
+std::vector<PerceivedObstacle> cluster(const std::vector<Eigen::Vector3f>& points_W, const Vec3& sensor_W_m,
+                                       const ClusteringConfig& config, ClusteringBackend backend) {
+  const std::vector<Eigen::Vector3f> pts = preprocess(points_W, config);
+  const auto clusters = euclidean_clusters(pts, config.tolerance_m, config.min_points, config.max_points, backend);
+  std::vector<PerceivedObstacle> out;
+  out.reserve(clusters.size());
+  for (const auto& c : clusters) out.push_back(summarize(pts, c, sensor_W_m));
+  return out;
+}
+
+}  // namespace apfsim::perception

@@ -1,0 +1,12 @@
+# Simulated LiDAR: scan pattern, Bullet (reference) and Embree (fast) ray
+# casters, the Lidar scan model and a PCD writer.
+find_package(embree 3 REQUIRED)
+
+add_library(apfsim_lidar STATIC
+  scan_pattern.cpp
+  bullet_ray_caster.cpp
+  embree_ray_caster.cpp
+  lidar.cpp
+  pcd_writer.cpp)
+target_link_libraries(apfsim_lidar PUBLIC apfsim_sim_geometry PRIVATE embree)
+target_compile_options(apfsim_lidar PRIVATE ${APFSIM_WARNINGS})

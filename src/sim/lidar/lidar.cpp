@@ -1,0 +1,48 @@
+#include "sim/lidar/lidar.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace apfsim::sim {
+
+Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
+    : config_(config), pattern_(config), caster_(std::move(caster)) {
+  if (!caster_) throw std::invalid_argument("Lidar: null ray caster");
+}
+
+void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, LidarScan* out) {
+  const bool noisy = config_.noise_std_m > 0.0;
+  if (noisy && rng == nullptr) throw std::invalid_argument("Lidar::scan: noise is on but rng is null");
+  caster_->cast(p_W_m, R_WS, pattern_.directions_S(), config_.range_max_m, &hits_);
+
+  out->origin_W_m = p_W_m;
+  out->points_W_m.clear();
+  out->ring.clear();
+  out->range_m.clear();
+  out->object.clear();
+  out->rays = pattern_.rays();
+
+  std::normal_distribution<double> noise(0.0, noisy ? config_.noise_std_m : 1.0);
+  const auto& dirs = pattern_.directions_S();
+  const int channels = pattern_.channels();
+  for (size_t i = 0; i < hits_.range_m.size(); ++i) {
+    if (hits_.object[i] == kNoHit) continue;
+    double r = hits_.range_m[i];
+    if (noisy) r += noise(*rng);
+    if (!(r > 0.0 && r <= config_.range_max_m)) continue;
+    const Vec3 p = p_W_m + r * (R_WS * dirs[i]);
+    out->points_W_m.push_back(p.cast<float>());
+    out->ring.push_back(static_cast<std::uint16_t>(static_cast<int>(i) % channels));
+    out->range_m.push_back(static_cast<float>(r));
+    out->object.push_back(hits_.object[i]);
+  }
+  out->hits = static_cast<int>(out->points_W_m.size());
+}
+
+LidarScan Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng) {
+  LidarScan s;
+  scan(p_W_m, R_WS, rng, &s);
+  return s;
+}
+
+}  // namespace apfsim::sim

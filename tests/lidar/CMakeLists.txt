@@ -1,0 +1,10 @@
+# Simulated LiDAR tests: scan pattern, closed-form ray casts on both back
+# ends, scan counts against analytic geometry, noise, Bullet-vs-Embree oracle.
+add_executable(lidar_tests
+  scan_pattern_test.cpp
+  ray_caster_test.cpp
+  lidar_test.cpp
+  backend_agreement_test.cpp)
+target_link_libraries(lidar_tests PRIVATE apfsim_lidar GTest::gtest_main)
+target_compile_options(lidar_tests PRIVATE ${APFSIM_WARNINGS})
+gtest_discover_tests(lidar_tests DISCOVERY_TIMEOUT 60)

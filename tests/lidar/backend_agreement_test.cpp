@@ -1,0 +1,110 @@
+// Bullet (reference), Embree and a brute-force closed-form caster on full
+// VLP-16 scans of a mixed world (boxes, cylinders, spheres, rotated shapes,
+// a torus mesh, ground) from several tilted poses.
+#include "brute_force_caster.hpp"
+#include "sim/lidar/bullet_ray_caster.hpp"
+#include "sim/lidar/embree_ray_caster.hpp"
+#include "sim/lidar/scan_pattern.hpp"
+#include "test_worlds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace apfsim::sim {
+namespace {
+
+struct Pose {
+  Vec3 p;
+  double yaw, pitch, roll;
+};
+
+const std::vector<Pose>& poses() {
+  static const std::vector<Pose> p = {
+      {Vec3(0, 0, 2), 0.0, 0.0, 0.0},       {Vec3(3, -2, 1.2), 0.7, 0.1, -0.05},
+      {Vec3(-5, 6, 4), -2.0, -0.2, 0.15},   {Vec3(12, 8, 0.8), 2.5, 0.3, 0.3},
+      {Vec3(-20, -15, 6), 1.0, 0.0, -0.25}, {Vec3(7, -5, 3), 0.2, 0.4, 0.0},  // next to the torus
+  };
+  return p;
+}
+
+struct Agreement {
+  long rays = 0, agree = 0, hits = 0, same_object = 0;
+  double max_err = 0.0;
+  double fraction() const { return static_cast<double>(agree) / static_cast<double>(rays); }
+};
+
+// Same hit/miss and |range difference| <= 1 cm counts as agreement.
+Agreement compare(RayCaster& a, RayCaster& b) {
+  const ScanPattern pattern{LidarConfig{}};
+  Agreement s;
+  for (const Pose& ps : poses()) {
+    const Mat3 R = testing::pose(ps.p, ps.yaw, ps.pitch, ps.roll).linear();
+    RayHits ha, hb;
+    a.cast(ps.p, R, pattern.directions_S(), 100.0, &ha);
+    b.cast(ps.p, R, pattern.directions_S(), 100.0, &hb);
+    for (size_t i = 0; i < ha.range_m.size(); ++i) {
+      ++s.rays;
+      const bool ah = ha.object[i] != kNoHit, bh = hb.object[i] != kNoHit;
+      if (ah != bh) continue;
+      if (!ah) {
+        ++s.agree;
+        continue;
+      }
+      ++s.hits;
+      const double err = std::abs(static_cast<double>(ha.range_m[i]) - hb.range_m[i]);
+      if (err <= 0.01) ++s.agree;
+      if (ha.object[i] == hb.object[i]) ++s.same_object;
+      s.max_err = std::max(s.max_err, err);
+    }
+  }
+  std::printf("%s vs %s: %ld rays, %ld hits, agreement %.4f %%, same object %.4f %% of hits, max range err %.3g m\n",
+              a.name(), b.name(), s.rays, s.hits, 100.0 * s.fraction(),
+              100.0 * static_cast<double>(s.same_object) / static_cast<double>(s.hits), s.max_err);
+  return s;
+}
+
+TEST(BackendAgreement, EmbreeMatchesBulletOnMixedWorldScans) {
+  const WorldGeometry g = testing::mixed_world(7);
+  testing::BulletWorld bw(g);
+  BulletRayCaster bullet(&bw.world);
+  EmbreeRayCaster embree(g);
+  for (auto mode : {EmbreeRayCaster::Mode::kSingle, EmbreeRayCaster::Mode::kStream,
+                    EmbreeRayCaster::Mode::kPacket16}) {
+    embree.set_mode(mode);
+    const Agreement s = compare(bullet, embree);
+    EXPECT_GE(s.fraction(), 0.999) << "mode " << static_cast<int>(mode);
+    EXPECT_GT(s.hits, s.rays / 4);
+  }
+}
+
+TEST(BackendAgreement, BothMatchABruteForceClosedFormCaster) {
+  const WorldGeometry g = testing::mixed_world(7);
+  testing::BulletWorld bw(g);
+  BulletRayCaster bullet(&bw.world);
+  EmbreeRayCaster embree(g);
+  testing::BruteForceCaster brute(g);
+  const Agreement e = compare(embree, brute);
+  const Agreement b = compare(bullet, brute);
+  EXPECT_GE(e.fraction(), 0.9999);
+  EXPECT_LT(e.max_err, 5e-3);  // exact up to float rounding
+  EXPECT_GE(b.fraction(), 0.9999);
+}
+
+TEST(BackendAgreement, BulletsOwnConvexCastIsOnlyApproximate) {
+  // Documents why BulletRayCaster defaults to the closed-form narrowphase:
+  // Bullet's iterative convex cast on the margin-0 primitives and the 1 km
+  // ground box of BulletStaticGeometry misses the 1 cm / 99.9 % criterion.
+  const WorldGeometry g = testing::mixed_world(7);
+  testing::BulletWorld bw(g);
+  BulletRayCaster::Options o;
+  o.narrowphase = BulletRayCaster::Narrowphase::kBullet;
+  BulletRayCaster bullet_own(&bw.world, o);
+  testing::BruteForceCaster brute(g);
+  const Agreement s = compare(bullet_own, brute);
+  EXPECT_LT(s.fraction(), 0.999);
+  EXPECT_GT(static_cast<double>(s.same_object) / static_cast<double>(s.hits), 0.95);
+}
+
+}  // namespace
+}  // namespace apfsim::sim

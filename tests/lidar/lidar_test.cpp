@@ -1,0 +1,203 @@
+#include "sim/lidar/bullet_ray_caster.hpp"
+#include "sim/lidar/embree_ray_caster.hpp"
+#include "sim/lidar/lidar.hpp"
+#include "test_worlds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+namespace apfsim::sim {
+namespace {
+
+using testing::box;
+using testing::pose;
+
+enum class Backend { kBullet, kEmbree };
+
+class LidarTest : public ::testing::TestWithParam<Backend> {
+ protected:
+  std::unique_ptr<Lidar> make(const WorldGeometry& g, const LidarConfig& c) {
+    std::shared_ptr<RayCaster> caster;
+    if (GetParam() == Backend::kBullet) {
+      bullet_ = std::make_unique<testing::BulletWorld>(g);
+      caster = std::make_shared<BulletRayCaster>(&bullet_->world);
+    } else {
+      caster = std::make_shared<EmbreeRayCaster>(g);
+    }
+    return std::make_unique<Lidar>(c, caster);
+  }
+  std::unique_ptr<testing::BulletWorld> bullet_;
+};
+
+// A wall (box) whose front face is the plane x = D, |y| <= W/2, 0 <= z <= H;
+// the sensor sits at (0, 0, h0) with 0 < h0 < H, no ground. A beam with
+// elevation e and azimuth a (cos a > 0) meets the plane x = D at
+//   y = D tan a,  z = h0 + D tan e / cos a,  range = D / (cos e cos a);
+// rays that miss the front face cannot hit any other face. So the beam
+// returns iff |a| <= atan(W / (2D)), z in [0, H] and range <= range_max:
+//   e > 0: cos a >= D tan e / (H - h0);  e < 0: cos a >= D tan|e| / h0;
+//   range: cos a >= D / (range_max cos e).
+// With azimuths k * step (k integer, 0 included) the count per channel is
+// 2 floor(a_max / step) + 1 (0 if no azimuth qualifies).
+struct Wall {
+  double D = 10.0, W = 30.0, H = 6.0, h0 = 2.0, depth = 1.0;
+  WorldGeometry world() const {
+    WorldGeometry g;
+    g.ground = false;
+    g.obstacles.push_back(box(Vec3(depth, W, H), pose(Vec3(D + 0.5 * depth, 0, 0.5 * H))));
+    return g;
+  }
+  int expected(double elev_deg, double step_deg, double range_max, double fov_half_deg = 180.0) const {
+    const double e = elev_deg * kPi / 180.0;
+    double cos_min = std::cos(std::atan(W / (2.0 * D)));
+    if (e > 0) cos_min = std::max(cos_min, D * std::tan(e) / (H - h0));
+    if (e < 0) cos_min = std::max(cos_min, D * std::tan(-e) / h0);
+    cos_min = std::max(cos_min, D / (range_max * std::cos(e)));
+    if (cos_min > 1.0) return 0;
+    const double a_max = std::min(std::acos(cos_min) * 180.0 / kPi, fov_half_deg);
+    return 2 * static_cast<int>(std::floor(a_max / step_deg + 1e-9)) + 1;
+  }
+};
+
+TEST_P(LidarTest, WallReturnsPerChannelMatchGeometry) {
+  const Wall wall;
+  const LidarConfig cfg;
+  auto lidar = make(wall.world(), cfg);
+  const LidarScan s = lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity());
+  EXPECT_EQ(s.rays, 28800);
+  std::vector<int> per_channel(16, 0);
+  for (size_t i = 0; i < s.points_W_m.size(); ++i) {
+    ++per_channel[s.ring[i]];
+    EXPECT_NEAR(s.points_W_m[i].x(), wall.D, 2e-3);
+    EXPECT_EQ(s.object[i], 0);
+  }
+  int total = 0;
+  for (int ch = 0; ch < 16; ++ch) {
+    const int want = wall.expected(-15.0 + 2.0 * ch, cfg.azimuth_step_deg, cfg.range_max_m);
+    EXPECT_EQ(per_channel[static_cast<size_t>(ch)], want) << "channel " << ch;
+    total += want;
+  }
+  EXPECT_EQ(s.hits, total);
+  EXPECT_GT(total, 1000);
+  // The geometry really exercises the elevation cut-offs: the lowest beams miss.
+  EXPECT_EQ(per_channel[0], 0);
+  EXPECT_GT(per_channel[15], 0);
+}
+
+TEST_P(LidarTest, WallSeenThroughA30DegreeFov) {
+  const Wall wall;
+  LidarConfig cfg;
+  cfg.fov_h_deg = 30.0;
+  auto lidar = make(wall.world(), cfg);
+  const LidarScan s = lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity());
+  EXPECT_EQ(s.rays, 16 * 151);
+  std::vector<int> per_channel(16, 0);
+  for (size_t i = 0; i < s.points_W_m.size(); ++i) {
+    ++per_channel[s.ring[i]];
+    const double az = std::atan2(s.points_W_m[i].y(), s.points_W_m[i].x()) * 180.0 / kPi;
+    EXPECT_LE(std::abs(az), 15.0 + 1e-6);
+  }
+  for (int ch = 0; ch < 16; ++ch) {
+    EXPECT_EQ(per_channel[static_cast<size_t>(ch)],
+              wall.expected(-15.0 + 2.0 * ch, cfg.azimuth_step_deg, cfg.range_max_m, 15.0))
+        << "channel " << ch;
+  }
+}
+
+TEST_P(LidarTest, RotatedSensorSeesRotatedWall) {
+  // The same wall turned to face +y, seen by a sensor yawed by 90 deg.
+  const Wall wall;
+  WorldGeometry g;
+  g.ground = false;
+  g.obstacles.push_back(
+      box(Vec3(wall.depth, wall.W, wall.H), pose(Vec3(0, wall.D + 0.5 * wall.depth, 0.5 * wall.H), kPi / 2)));
+  auto lidar = make(g, LidarConfig{});
+  const Mat3 R = Eigen::AngleAxisd(kPi / 2, Vec3::UnitZ()).toRotationMatrix();
+  const LidarScan s = lidar->scan(Vec3(0, 0, wall.h0), R);
+  int total = 0;
+  for (int ch = 0; ch < 16; ++ch) total += wall.expected(-15.0 + 2.0 * ch, 0.2, 100.0);
+  EXPECT_EQ(s.hits, total);
+  for (const auto& p : s.points_W_m) EXPECT_NEAR(p.y(), wall.D, 2e-3);
+}
+
+TEST_P(LidarTest, TiltedSensorPointsAreInTheWorldFrame) {
+  // Pitching the sensor down by 15 deg turns the top beam horizontal: it
+  // lands on the wall at the sensor height.
+  const Wall wall;
+  auto lidar = make(wall.world(), LidarConfig{});
+  const Mat3 R = Eigen::AngleAxisd(15.0 * kPi / 180.0, Vec3::UnitY()).toRotationMatrix();  // +pitch = nose down
+  const LidarScan s = lidar->scan(Vec3(0, 0, wall.h0), R);
+  bool found = false;
+  for (size_t i = 0; i < s.points_W_m.size(); ++i) {
+    if (s.ring[i] == 15 && std::abs(s.points_W_m[i].y()) < 1e-3) {
+      EXPECT_NEAR(s.points_W_m[i].z(), wall.h0, 1e-3);
+      EXPECT_NEAR(s.range_m[i], wall.D, 2e-3);
+      found = true;
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST_P(LidarTest, RaysWithoutReturnAreDropped) {
+  WorldGeometry empty;
+  empty.ground = false;
+  auto lidar = make(empty, LidarConfig{});
+  const LidarScan s = lidar->scan(Vec3(0, 0, 2), Mat3::Identity());
+  EXPECT_EQ(s.rays, 28800);
+  EXPECT_EQ(s.hits, 0);
+  EXPECT_TRUE(s.points_W_m.empty());
+
+  // Ground only, sensor at 2 m: a beam at -e reaches the ground at 2 / sin(e);
+  // -1 deg needs 114.6 m > range_max, so only channels -15..-3 (7) return.
+  WorldGeometry ground;
+  ground.ground = true;
+  auto lidar2 = make(ground, LidarConfig{});
+  const LidarScan s2 = lidar2->scan(Vec3(0, 0, 2), Mat3::Identity());
+  EXPECT_EQ(s2.hits, 7 * 1800);
+  for (size_t i = 0; i < s2.points_W_m.size(); ++i) {
+    EXPECT_LE(s2.ring[i], 6);
+    EXPECT_NEAR(s2.points_W_m[i].z(), 0.0, 2e-3);
+    EXPECT_EQ(s2.object[i], kHitGround);
+  }
+}
+
+TEST_P(LidarTest, NoiseIsDeterministicAndHasTheRightStd) {
+  const Wall wall;
+  LidarConfig cfg;
+  cfg.noise_std_m = 0.05;
+  auto lidar = make(wall.world(), cfg);
+  std::mt19937_64 a(42), b(42), c(43);
+  const LidarScan s1 = lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity(), &a);
+  const LidarScan s2 = lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity(), &b);
+  const LidarScan s3 = lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity(), &c);
+  ASSERT_EQ(s1.points_W_m.size(), s2.points_W_m.size());
+  for (size_t i = 0; i < s1.points_W_m.size(); ++i) ASSERT_EQ(s1.points_W_m[i], s2.points_W_m[i]);
+  ASSERT_FALSE(s1.points_W_m.empty());
+  EXPECT_NE(s1.range_m[0], s3.range_m[0]);
+
+  // Residual against the noiseless range D / (direction . x).
+  double sum = 0.0, sum2 = 0.0;
+  for (size_t i = 0; i < s1.points_W_m.size(); ++i) {
+    const Vec3 d = (s1.points_W_m[i].cast<double>() - Vec3(0, 0, wall.h0)).normalized();
+    const double err = s1.range_m[i] - wall.D / d.x();
+    sum += err;
+    sum2 += err * err;
+  }
+  const double n = static_cast<double>(s1.points_W_m.size());
+  const double mean = sum / n, std = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_GT(n, 5000);
+  EXPECT_NEAR(mean, 0.0, 4.0 * 0.05 / std::sqrt(n) + 1e-4);
+  EXPECT_NEAR(std, 0.05, 0.05 * 0.05);
+  // Noise needs a generator.
+  EXPECT_THROW(lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity(), nullptr), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, LidarTest, ::testing::Values(Backend::kBullet, Backend::kEmbree),
+                         [](const ::testing::TestParamInfo<Backend>& i) {
+                           return std::string(i.param == Backend::kBullet ? "Bullet" : "Embree");
+                         });
+
+}  // namespace
+}  // namespace apfsim::sim

@@ -1,0 +1,83 @@
+#include "sim/lidar/scan_pattern.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <stdexcept>
+
+namespace apfsim::sim {
+namespace {
+
+TEST(ScanPattern, Vlp16Elevations) {
+  const ScanPattern p{LidarConfig{}};
+  ASSERT_EQ(p.channels(), 16);
+  for (int ch = 0; ch < 16; ++ch) EXPECT_NEAR(p.elevation_deg(ch), -15.0 + 2.0 * ch, 1e-12) << ch;
+  for (int ray = 0; ray < p.rays(); ray += 97) {
+    const Vec3& d = p.directions_S()[static_cast<size_t>(ray)];
+    EXPECT_NEAR(std::asin(d.z()) * 180.0 / kPi, p.elevation_deg(p.channel_of(ray)), 1e-9);
+  }
+}
+
+TEST(ScanPattern, Vlp16HasNoDuplicateAzimuthAt360) {
+  const ScanPattern p{LidarConfig{}};
+  EXPECT_EQ(p.columns(), 1800);
+  EXPECT_EQ(p.rays(), 28800);
+  EXPECT_NEAR(p.azimuth_deg(0), -180.0, 1e-12);
+  EXPECT_NEAR(p.azimuth_deg(1799), 179.8, 1e-9);
+  std::set<long> distinct;
+  for (double a : p.azimuths_deg()) distinct.insert(std::lround(a * 1000.0));
+  EXPECT_EQ(distinct.size(), 1800u);
+  // Forward (azimuth 0) is a column.
+  EXPECT_EQ(distinct.count(0), 1u);
+}
+
+TEST(ScanPattern, DirectionsAreUnitAndLaidOutColumnMajor) {
+  const ScanPattern p{LidarConfig{}};
+  for (int ray = 0; ray < p.rays(); ++ray) {
+    const Vec3& d = p.directions_S()[static_cast<size_t>(ray)];
+    ASSERT_NEAR(d.norm(), 1.0, 1e-12);
+    const double az = std::atan2(d.y(), d.x()) * 180.0 / kPi;
+    ASSERT_NEAR(wrap_angle_rad((az - p.azimuth_deg(p.column_of(ray))) * kPi / 180.0), 0.0, 1e-9);
+  }
+  EXPECT_EQ(p.channel_of(17), 1);
+  EXPECT_EQ(p.column_of(17), 1);
+}
+
+TEST(ScanPattern, PartialFovIsCentredOnForward) {
+  LidarConfig c;
+  c.fov_h_deg = 30.0;
+  const ScanPattern p{c};
+  EXPECT_EQ(p.columns(), 151);
+  EXPECT_NEAR(p.azimuth_deg(0), -15.0, 1e-9);
+  EXPECT_NEAR(p.azimuth_deg(75), 0.0, 1e-9);
+  EXPECT_NEAR(p.azimuth_deg(150), 15.0, 1e-9);
+}
+
+TEST(ScanPattern, SingleChannelIsHorizontal) {
+  LidarConfig c;
+  c.channels = 1;
+  c.fov_v_deg = 0.0;
+  c.azimuth_step_deg = 1.0;
+  const ScanPattern p{c};
+  EXPECT_EQ(p.rays(), 360);
+  EXPECT_DOUBLE_EQ(p.elevation_deg(0), 0.0);
+}
+
+TEST(ScanPattern, InvalidConfigsAreRejected) {
+  auto rejects = [](auto mutate) {
+    LidarConfig c;
+    mutate(c);
+    EXPECT_FALSE(validate(c).ok());
+    EXPECT_THROW(ScanPattern{c}, std::invalid_argument);
+  };
+  rejects([](LidarConfig& c) { c.channels = 0; });
+  rejects([](LidarConfig& c) { c.azimuth_step_deg = 0.0; });
+  rejects([](LidarConfig& c) { c.fov_h_deg = 361.0; });
+  rejects([](LidarConfig& c) { c.fov_v_deg = -1.0; });
+  rejects([](LidarConfig& c) { c.range_max_m = 0.0; });
+  rejects([](LidarConfig& c) { c.noise_std_m = -0.1; });
+  EXPECT_TRUE(validate(LidarConfig{}).ok());
+}
+
+}  // namespace
+}  // namespace apfsim::sim
