@@ -28,7 +28,11 @@ BulletStaticGeometry::BulletStaticGeometry(const WorldGeometry& geometry, btColl
     obj->setCollisionShape(shape.get());
     obj->setWorldTransform(X);
     obj->setUserIndex(index);
-    world_->addCollisionObject(obj.get());
+    // Static: never tested against other static objects (the ground and a
+    // mesh resting on it would otherwise be a permanent contact pair).
+    obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
     raw_objects_.push_back(obj.get());
     shapes_.push_back(std::move(shape));
     objects_.push_back(std::move(obj));

@@ -1,0 +1,331 @@
+#include "app/commands.hpp"
+
+#include "app/files.hpp"
+#include "app/flight.hpp"
+#include "app/json.hpp"
+#include "app/report.hpp"
+#include "app/sensing.hpp"
+#include "scenario/scenario.hpp"
+#include "sim/lidar/pcd_writer.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace apfsim::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::atomic<bool> g_interrupt{false};
+
+extern "C" void on_signal(int) { g_interrupt.store(true); }
+
+void install_signal_handlers() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+const OptionSpec kSet{"set", "KEY=VALUE", "", "override a scenario key, e.g. apf.k_rr=0", true};
+const OptionSpec kNoRender{"no-render", "", "", "skip the PNG images"};
+const OptionSpec kImageSize{"image-size", "WxH", "1600x1200", "size of the PNG images"};
+const OptionSpec kCamera{"camera", "EX,EY,EZ,TX,TY,TZ", "auto", "scene.png camera eye and target, m"};
+
+int bad_input(const std::string& msg) {
+  std::cerr << msg << "\n";
+  return 2;
+}
+
+// Loads the scenario with the verb's --set overrides; prints the error.
+bool load(const std::string& path, const ParsedArgs& args, scenario::Scenario* s) {
+  std::vector<scenario::Override> overrides;
+  for (const auto& text : args.all("set")) {
+    scenario::Override o;
+    std::string err;
+    if (!scenario::parse_override(text, &o, &err)) {
+      std::cerr << "apfsim: " << err << "\n";
+      return false;
+    }
+    overrides.push_back(o);
+  }
+  if (Status st = scenario::load_scenario(path, overrides, s); !st.ok()) {
+    std::cerr << st.message << "\n";
+    return false;
+  }
+  return true;
+}
+
+bool parse_image_size(const std::string& text, RenderOptions* r, std::string* err) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 64 ||
+      h < 64 || w > 8192 || h > 8192) {
+    *err = "apfsim: --image-size " + text + ": expected WxH with 64 <= W, H <= 8192 (e.g. 1600x1200)";
+    return false;
+  }
+  r->width = w;
+  r->height = h;
+  return true;
+}
+
+bool parse_camera(const std::string& text, RenderOptions* r, std::string* err) {
+  if (text == "auto") return true;
+  double v[6];
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &extra) !=
+      6) {
+    *err = "apfsim: --camera " + text + ": expected EX,EY,EZ,TX,TY,TZ (six numbers, m)";
+    return false;
+  }
+  for (double d : v) {
+    if (!std::isfinite(d)) {
+      *err = "apfsim: --camera " + text + ": numbers must be finite";
+      return false;
+    }
+  }
+  r->camera_eye_W_m = Vec3(v[0], v[1], v[2]);
+  r->camera_target_W_m = Vec3(v[3], v[4], v[5]);
+  if ((*r->camera_eye_W_m - *r->camera_target_W_m).norm() < 1e-6) {
+    *err = "apfsim: --camera " + text + ": eye and target coincide";
+    return false;
+  }
+  return true;
+}
+
+bool render_options(const ParsedArgs& args, const VerbSpec& spec, RenderOptions* r) {
+  std::string err;
+  r->enabled = !args.has("no-render");
+  if (!parse_image_size(args.get(spec, "image-size"), r, &err) || !parse_camera(args.get(spec, "camera"), r, &err)) {
+    std::cerr << err << "\n";
+    return false;
+  }
+  return true;
+}
+
+int cmd_plan(const VerbSpec& spec, const ParsedArgs& args) {
+  scenario::Scenario s;
+  if (!load(args.positional[0], args, &s)) return 2;
+  planning::Trajectory traj;
+  if (Status st = plan_scenario(s, &traj); !st.ok()) {
+    return bad_input(s.path + ": mission.waypoints: planning failed: " + st.message);
+  }
+  const std::string dir = args.get(spec, "out");
+  std::string err;
+  if (!make_dirs(dir, &err)) return bad_input("apfsim plan: --out " + err);
+  std::string csv = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2\n";
+  for (const auto& p : traj.sample_uniform(s.sim.control_rate_hz)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "%.2f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", p.t_s, p.p_W_m.x(),
+                  p.p_W_m.y(), p.p_W_m.z(), p.v_W_mps.x(), p.v_W_mps.y(), p.v_W_mps.z(), p.a_W_mps2.x(),
+                  p.a_W_mps2.y(), p.a_W_mps2.z());
+    csv += buf;
+  }
+  if (!write_file_atomic(dir + "/trajectory.csv", csv, &err)) {
+    std::cerr << "apfsim plan: " << err << "\n";
+    return 1;
+  }
+  std::printf("planned %s: duration %.3f s, path length %.3f m, %zu points -> %s/trajectory.csv\n", s.name.c_str(),
+              traj.duration_s(), traj.path().arc_length_m(), s.mission.waypoints_W_m.size() + 1, dir.c_str());
+  return 0;
+}
+
+void print_summary_line(const RunSummary& r, const std::string& dir) {
+  std::printf("%s [%s]: %s", r.scenario.c_str(), r.method.c_str(), r.status.c_str());
+  if (r.time_to_goal_s) std::printf(" in %.2f s (planned %.2f s)", *r.time_to_goal_s, r.planned_duration_s);
+  else std::printf(" after %.2f s, %.2f m from the goal", r.sim_time_s, r.final_distance_m);
+  if (r.min_clearance_m) std::printf(", min clearance %.2f m", *r.min_clearance_m);
+  std::printf(", APF active %.1f s (%d times), %.0fx real time -> %s\n", r.apf_active_s, r.apf_activations,
+              r.real_time_factor, dir.c_str());
+}
+
+// Runs one flight into dir; returns the exit code. `summary` receives the
+// summary JSON text.
+int run_one(const scenario::Scenario& s, Method method, const std::string& dir, bool save_clouds,
+            const RenderOptions& render, std::string* summary) {
+  std::string err;
+  if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
+  RunOptions opts;
+  opts.method = method;
+  opts.interrupt = &g_interrupt;
+  if (save_clouds) {
+    if (!make_dirs(dir + "/clouds", &err)) return bad_input("apfsim: --out " + err);
+    opts.on_cloud = [dir](int i, double, const std::vector<Eigen::Vector3f>& pts) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/clouds/scan_%05d.pcd", i);
+      sim::write_pcd(dir + name, pts);
+    };
+  }
+  RunResult result;
+  if (Status st = run_flight(s, opts, &result); !st.ok()) return bad_input(st.message);
+  if (!write_run_outputs(dir, s, result, render, &err)) {
+    std::cerr << "apfsim: " << err << "\n";
+    return 1;
+  }
+  print_summary_line(result.summary, dir);
+  if (summary) *summary = summary_json(result.summary);
+  return 0;
+}
+
+int cmd_run(const VerbSpec& spec, const ParsedArgs& args) {
+  scenario::Scenario s;
+  if (!load(args.positional[0], args, &s)) return 2;
+  Method m;
+  const std::string ms = args.get(spec, "method");
+  if (!parse_method(ms, &m)) {
+    return bad_input("apfsim run: --method " + ms + ": expected modified, conventional or khatib");
+  }
+  RenderOptions render;
+  if (!render_options(args, spec, &render)) return 2;
+  const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-" + method_name(m);
+  install_signal_handlers();
+  return run_one(s, m, dir, args.has("save-clouds"), render, nullptr);
+}
+
+int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
+  scenario::Scenario s;
+  if (!load(args.positional[0], args, &s)) return 2;
+  RenderOptions render;
+  if (!render_options(args, spec, &render)) return 2;
+  const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-compare";
+  install_signal_handlers();
+  std::string js_mod, js_conv;
+  if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod); rc != 0) return rc;
+  if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv); rc != 0) return rc;
+  JsonWriter j;
+  j.begin_object();
+  j.key("scenario").value(s.name);
+  j.key("modified").raw(js_mod.substr(0, js_mod.size() - 1));
+  j.key("conventional").raw(js_conv.substr(0, js_conv.size() - 1));
+  j.end_object();
+  std::string err;
+  if (!write_file_atomic(dir + "/compare.json", j.str(), &err)) {
+    std::cerr << "apfsim compare: " << err << "\n";
+    return 1;
+  }
+  if (render.enabled && !write_compare_image(dir, s, render, &err)) {
+    std::cerr << "apfsim compare: " << err << "\n";
+    return 1;
+  }
+  std::printf("compare %s -> %s/compare.json\n", s.name.c_str(), dir.c_str());
+  return 0;
+}
+
+bool parse_xyz(const std::string& text, Vec3* out) {
+  char extra = 0;
+  double x, y, z;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &extra) != 3) return false;
+  *out = Vec3(x, y, z);
+  return out->allFinite();
+}
+
+int cmd_scan(const VerbSpec& spec, const ParsedArgs& args) {
+  scenario::Scenario s;
+  if (!load(args.positional[0], args, &s)) return 2;
+  Vec3 at;
+  if (!args.has("at")) return bad_input("apfsim scan: --at X,Y,Z is required");
+  if (!parse_xyz(args.get(spec, "at"), &at)) {
+    return bad_input("apfsim scan: --at " + args.get(spec, "at") + ": expected X,Y,Z (three finite numbers, m)");
+  }
+  double yaw = 0;
+  {
+    const std::string y = args.get(spec, "yaw");
+    char* end = nullptr;
+    yaw = std::strtod(y.c_str(), &end);
+    if (end == y.c_str() || *end != '\0' || !std::isfinite(yaw)) {
+      return bad_input("apfsim scan: --yaw " + y + ": expected a finite number (rad)");
+    }
+  }
+  if (!args.has("out")) return bad_input("apfsim scan: --out DIR is required");
+  const std::string dir = args.get(spec, "out");
+  scenario::Scenario blind = s;
+  blind.sim.raycaster = (s.sim.raycaster == "bullet") ? "embree" : s.sim.raycaster;  // no physics world here
+  std::unique_ptr<Sensing> sensing;
+  if (Status st = Sensing::create(blind, nullptr, &sensing); !st.ok()) return bad_input(s.path + ": " + st.message);
+  const Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  const auto& obstacles = sensing->scan(at, R);
+  const sim::LidarScan& scan = sensing->last_scan();
+  std::string err;
+  if (!make_dirs(dir, &err)) return bad_input("apfsim scan: --out " + err);
+  if (Status st = sim::write_pcd(dir + "/cloud.pcd", scan.points_W_m); !st.ok()) {
+    std::cerr << "apfsim scan: " << st.message << "\n";
+    return 1;
+  }
+  JsonWriter j;
+  j.begin_object();
+  j.key("rays").value(scan.rays);
+  j.key("hits").value(scan.hits);
+  j.key("clusters").begin_array();
+  for (const auto& o : obstacles) {
+    j.begin_object();
+    j.key("centroid").vec3(o.centroid_W_m);
+    j.key("nearest").vec3(o.nearest_W_m);
+    j.key("points").value(o.points);
+    j.key("min").vec3(o.min_W_m);
+    j.key("max").vec3(o.max_W_m);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  if (!write_file_atomic(dir + "/clusters.json", j.str(), &err)) {
+    std::cerr << "apfsim scan: " << err << "\n";
+    return 1;
+  }
+  std::printf("scan of %s at [%.2f, %.2f, %.2f]: %d rays, %d hits, %zu clusters -> %s\n", s.name.c_str(), at.x(),
+              at.y(), at.z(), scan.rays, scan.hits, obstacles.size(), dir.c_str());
+  return 0;
+}
+
+int cmd_render(const VerbSpec& spec, const ParsedArgs& args) {
+  RenderOptions render;
+  if (!render_options(args, spec, &render)) return 2;
+  render.enabled = true;
+  std::string err;
+  const int rc = rerender_run(args.positional[0], render, &err);
+  if (rc != 0) std::cerr << err << "\n";
+  return rc;
+}
+
+}  // namespace
+
+const std::vector<VerbSpec>& verbs() {
+  static const std::vector<VerbSpec> v = {
+      {"plan", "SCENARIO --out DIR", "plan the time-optimal trajectory (TOPP-RA) and write DIR/trajectory.csv", 1, 1,
+       {{"out", "DIR", "runs/plan", "output directory"}, kSet}},
+      {"run", "SCENARIO [--method M] [--out DIR] [--set KEY=VALUE]...",
+       "fly the scenario in the loop and write summary.json, log.csv, scenario.resolved.yaml and images", 1, 1,
+       {{"method", "M", "modified", "modified | conventional | khatib"},
+        {"out", "DIR", "runs/<name>-<method>", "output directory"},
+        kSet,
+        {"save-clouds", "", "", "write every LiDAR scan as DIR/clouds/scan_NNNNN.pcd"},
+        kNoRender,
+        kImageSize,
+        kCamera}},
+      {"compare", "SCENARIO --out DIR",
+       "run modified and conventional APF into DIR/modified and DIR/conventional, write DIR/compare.json", 1, 1,
+       {{"out", "DIR", "runs/<name>-compare", "output directory"}, kSet, kNoRender, kImageSize, kCamera}},
+      {"scan", "SCENARIO --at X,Y,Z [--yaw RAD] --out DIR",
+       "one LiDAR scan from a level sensor at a point: DIR/cloud.pcd and DIR/clusters.json", 1, 1,
+       {{"at", "X,Y,Z", "", "sensor origin in the world, m (required)"},
+        {"yaw", "RAD", "0", "sensor yaw, rad"},
+        {"out", "DIR", "", "output directory (required)"},
+        kSet}},
+      {"render", "RUN_DIR", "redraw a run's images from its log.csv and scenario.resolved.yaml", 1, 1,
+       {kImageSize, kCamera}},
+  };
+  return v;
+}
+
+int run_verb(const VerbSpec& spec, const ParsedArgs& args) {
+  if (spec.name == "plan") return cmd_plan(spec, args);
+  if (spec.name == "run") return cmd_run(spec, args);
+  if (spec.name == "compare") return cmd_compare(spec, args);
+  if (spec.name == "scan") return cmd_scan(spec, args);
+  if (spec.name == "render") return cmd_render(spec, args);
+  return 2;
+}
+
+}  // namespace apfsim::app

@@ -1,0 +1,95 @@
+// The closed loop: TOPP-RA trajectory -> APF supervisor -> MPC tracker ->
+// PID cascade -> mixer -> Bullet, with the LiDAR and clustering feeding the
+// supervisor. Runs headless and deterministically; nothing here throws.
+#pragma once
+
+#include "core/geometry.hpp"
+#include "core/types.hpp"
+#include "planning/planning.hpp"
+#include "scenario/scenario.hpp"
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace apfsim::app {
+
+enum class Method { kModified, kConventional, kKhatib };
+bool parse_method(const std::string& s, Method* out);
+std::string method_name(Method m);
+
+// One 100 Hz log row. Units are in the CSV header (log_csv_header()).
+struct LogRow {
+  double t_s = 0;
+  Vec3 p_W_m = Vec3::Zero(), v_W_mps = Vec3::Zero(), rpy_rad = Vec3::Zero();
+  Vec3 sp_p_W_m = Vec3::Zero(), sp_v_W_mps = Vec3::Zero(), sp_a_W_mps2 = Vec3::Zero();
+  Vec3 plan_p_W_m = Vec3::Zero();
+  Vec3 f_rt = Vec3::Zero(), f_rr = Vec3::Zero(), f_t = Vec3::Zero();
+  double f_t_norm = 0;
+  bool apf_active = false;
+  int clusters = 0;
+  double clearance_m = 0;   // NaN/inf-free: -1 when there are no obstacles
+  double phi_rad = 0;       // trajectory heading used by the APF
+  int mpc_status = 0;       // 0 ok, else Status::Code of the tick
+};
+
+struct RunSummary {
+  std::string scenario, method;
+  std::uint64_t seed = 1;
+  std::string status;  // reached_goal | collision | timeout | diverged | interrupted
+  std::string message;
+  bool reached_goal = false, collided = false, oscillation = false;
+  std::optional<double> time_to_goal_s;
+  double planned_duration_s = 0, sim_time_s = 0, path_length_m = 0, planned_length_m = 0;
+  std::optional<double> min_clearance_m;
+  double max_deviation_m = 0, final_distance_m = 0, apf_active_s = 0;
+  int apf_activations = 0;
+  bool returned_to_trajectory = false;
+  double wall_time_s = 0, real_time_factor = 0;
+  // Extra diagnostics (beyond the contract).
+  int collision_obstacle = -2;
+  double time_limit_s = 0;
+  int scans = 0;
+  double perception_ms_per_scan = 0;
+  double approach_reversals = 0;
+};
+
+struct RunResult {
+  RunSummary summary;
+  std::vector<LogRow> log;
+  planning::Trajectory trajectory;
+  std::vector<TrajectoryPoint> planned_samples;       // 100 Hz
+  std::vector<Eigen::Isometry3d> pose_history;        // 1 Hz, for renders
+  std::vector<Eigen::Vector3f> last_cloud;            // last LiDAR scan (world)
+  double resolved_time_limit_s = 0;
+};
+
+struct RunOptions {
+  Method method = Method::kModified;
+  // Called with every scan's cloud (world frame) when set (--save-clouds).
+  std::function<void(int scan_index, double t_s, const std::vector<Eigen::Vector3f>&)> on_cloud;
+  // Set from a signal handler: the run ends with status `interrupted`.
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+// Plans the trajectory of the scenario (start + waypoints) with TOPP-RA.
+Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out);
+
+Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunResult* out);
+
+// The paper's local-minimum behaviour (see README, "oscillation"): the APF
+// switched on at least 3 times, the velocity along the start->goal direction
+// reversed at least 3 times (with a 0.1 m/s hysteresis), and the distance to
+// the goal stopped shrinking: over the last third of the run (at least 10 s)
+// it never came more than 0.5 m closer than its best before that. A run that
+// reached the goal never oscillates. `reversals` receives the reversal count.
+bool detect_oscillation(const std::vector<LogRow>& log, const scenario::Scenario& s, double dt_s,
+                        double* reversals);
+
+std::string log_csv_header();
+std::string log_csv_row(const LogRow& r);
+std::string summary_json(const RunSummary& s);
+
+}  // namespace apfsim::app

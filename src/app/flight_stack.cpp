@@ -1,0 +1,59 @@
+#include "app/flight_stack.hpp"
+
+namespace apfsim::app {
+
+Status FlightStack::configure(const scenario::Scenario& s, const VehicleParams& vehicle) {
+  control::MpcConfig mc;
+  mc.horizon = s.mpc.horizon;
+  mc.dt_first_s = s.mpc.dt_first_s;
+  mc.dt_rest_s = s.mpc.dt_rest_s;
+  mc.q_position = Vec3::Constant(s.mpc.q_position);
+  mc.q_velocity = Vec3::Constant(s.mpc.q_velocity);
+  mc.p_snap = Vec3::Constant(s.mpc.r_snap);
+  mc.set_limits(s.uav.limits);
+  mc.j_max_mps3 = s.mpc.j_max_mps3;
+  mc.s_max_mps4 = s.mpc.s_max_mps4;
+  if (Status st = mpc_.configure(mc); !st.ok()) return Status::Error(st.code, "mpc: " + st.message);
+  control::PidCascadeConfig pc;
+  pc.position_period_s = 1.0 / s.sim.control_rate_hz;
+  if (Status st = pid_.configure(vehicle, pc); !st.ok()) return Status::Error(st.code, "pid: " + st.message);
+  offsets_s_ = mpc_.reference_offsets_s();
+  ref_.assign(offsets_s_.size(), Vec3::Zero());
+  control_dt_s_ = 1.0 / s.sim.control_rate_hz;
+  mix_.thrust_N.assign(vehicle.rotors.size(), vehicle.mass_kg * kGravity_mps2 / vehicle.rotors.size());
+  return Status::Ok();
+}
+
+void FlightStack::reset(const VehicleState& state, double yaw_rad) {
+  yaw_rad_ = yaw_rad;
+  TrajectoryPoint p;
+  p.p_W_m = state.p_W_m;
+  p.yaw_rad = yaw_rad;
+  mpc_.reset(p);
+  mpc_.set_yaw(yaw_rad);
+  pid_.reset();
+  setpoint_ = p;
+  for (auto& r : ref_) r = state.p_W_m;
+}
+
+void FlightStack::set_trajectory_reference(const planning::Trajectory* traj, double t_s) {
+  for (size_t i = 0; i < offsets_s_.size(); ++i) ref_[i] = traj->sample(t_s + offsets_s_[i]).p_W_m;
+}
+
+void FlightStack::set_velocity_reference(const Vec3& v_W_mps) {
+  const Vec3 p0 = mpc_.state().p_W_m;
+  for (size_t i = 0; i < offsets_s_.size(); ++i) ref_[i] = p0 + v_W_mps * offsets_s_[i];
+}
+
+Status FlightStack::tick_mpc(const VehicleState& state) {
+  const Status st = mpc_.step(ref_, &setpoint_);
+  setpoint_.yaw_rad = yaw_rad_;
+  const Status sp = pid_.update_position(state, setpoint_, control_dt_s_);
+  return st.ok() ? sp : st;
+}
+
+void FlightStack::tick_attitude(const VehicleState& state, double dt_s) {
+  pid_.update_attitude(state, dt_s, &mix_);
+}
+
+}  // namespace apfsim::app

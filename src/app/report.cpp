@@ -1,0 +1,324 @@
+#include "app/report.hpp"
+
+#include "app/files.hpp"
+#include "render/plot.hpp"
+#include "render/scene.hpp"
+#include "sim/vehicle_model.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace apfsim::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The logged series the images are drawn from.
+struct RunSeries {
+  std::vector<double> t_s;
+  std::vector<Vec3> p_W_m, rpy_rad;
+  std::vector<Vec3> f_t;
+  std::vector<double> f_t_norm;
+  std::vector<std::uint8_t> active;
+};
+
+RunSeries series_from_log(const std::vector<LogRow>& log) {
+  RunSeries s;
+  for (const auto& r : log) {
+    s.t_s.push_back(r.t_s);
+    s.p_W_m.push_back(r.p_W_m);
+    s.rpy_rad.push_back(r.rpy_rad);
+    s.f_t.push_back(r.f_t);
+    s.f_t_norm.push_back(r.f_t_norm);
+    s.active.push_back(r.apf_active ? 1 : 0);
+  }
+  return s;
+}
+
+bool read_series(const std::string& path, RunSeries* out, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": not found or unreadable";
+    return false;
+  }
+  std::string line;
+  if (!std::getline(in, line)) {
+    *error = path + ": empty log";
+    return false;
+  }
+  std::map<std::string, int> col;
+  {
+    std::stringstream ss(line);
+    std::string name;
+    int i = 0;
+    while (std::getline(ss, name, ',')) col[name] = i++;
+  }
+  const char* needed[] = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad",
+                          "f_t_x", "f_t_y", "f_t_z", "f_t_norm", "apf_active"};
+  for (const char* n : needed) {
+    if (!col.count(n)) {
+      *error = path + ": header has no column '" + n + "'";
+      return false;
+    }
+  }
+  std::vector<double> v;
+  int lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    v.clear();
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
+    if (v.size() < col.size()) {
+      *error = path + ": line " + std::to_string(lineno) + " has " + std::to_string(v.size()) + " columns, expected " +
+               std::to_string(col.size());
+      return false;
+    }
+    auto at = [&](const char* n) { return v[static_cast<size_t>(col[n])]; };
+    out->t_s.push_back(at("t_s"));
+    out->p_W_m.emplace_back(at("x_m"), at("y_m"), at("z_m"));
+    out->rpy_rad.emplace_back(at("roll_rad"), at("pitch_rad"), at("yaw_rad"));
+    out->f_t.emplace_back(at("f_t_x"), at("f_t_y"), at("f_t_z"));
+    out->f_t_norm.push_back(at("f_t_norm"));
+    out->active.push_back(at("apf_active") != 0 ? 1 : 0);
+  }
+  return true;
+}
+
+std::string read_status(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string t = ss.str();
+  const auto k = t.find("\"status\": \"");
+  if (k == std::string::npos) return "unknown";
+  const auto b = k + 11;
+  return t.substr(b, t.find('"', b) - b);
+}
+
+std::string read_method(const std::string& summary_path) {
+  std::ifstream in(summary_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string t = ss.str();
+  const auto k = t.find("\"method\": \"");
+  if (k == std::string::npos) return "?";
+  const auto b = k + 11;
+  return t.substr(b, t.find('"', b) - b);
+}
+
+Eigen::Isometry3d pose_of(const Vec3& p, const Vec3& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
+  std::vector<Vec2> r;
+  r.reserve(pts.size());
+  for (const auto& p : pts) r.push_back(p.head<2>());
+  return r;
+}
+
+// Draws the three per-run images into dir from logged data.
+bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const std::string& method,
+                     const std::string& status, const RunSeries& series, const std::vector<Vec3>& planned,
+                     const std::vector<Eigen::Vector3f>& cloud, const RenderOptions& ro, std::string* error) {
+  const std::string title = s.name + " - " + method + " - " + status;
+  const WorldGeometry world = s.world();
+  const std::string tmp_suffix = ".tmp.png";
+  auto commit = [&](const std::string& name) {
+    std::error_code ec;
+    fs::rename(dir + "/" + name + tmp_suffix, dir + "/" + name, ec);
+    if (ec) *error = dir + "/" + name + ": rename failed: " + ec.message();
+    return !ec;
+  };
+
+  // scene.png
+  {
+    render::SceneSpec scene;
+    scene.world = world;
+    scene.title = title;
+    sim::VehicleModel vm;
+    if (sim::load_vehicle_model(s.uav.urdf, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
+    const size_t n = series.p_W_m.size();
+    if (n > 0) {
+      const size_t ghosts = 5;
+      for (size_t g = 0; g < ghosts; ++g) {
+        const size_t i = (n - 1) * g / ghosts;
+        scene.vehicle_poses.push_back(pose_of(series.p_W_m[i], series.rpy_rad[i]));
+      }
+      scene.vehicle_poses.push_back(pose_of(series.p_W_m.back(), series.rpy_rad.back()));
+    }
+    render::Polyline3 plan_line;
+    plan_line.points = planned;
+    plan_line.color = render::Rgba{0.15f, 0.35f, 0.95f, 1.f};
+    plan_line.dashed = true;
+    plan_line.label = "planned";
+    render::Polyline3 flown_line;
+    flown_line.points = series.p_W_m;
+    flown_line.color = render::Rgba{0.9f, 0.15f, 0.1f, 1.f};
+    flown_line.width_px = 4.f;
+    flown_line.label = "flown";
+    scene.lines = {plan_line, flown_line};
+    for (const auto& p : cloud) scene.points.push_back(p.cast<double>());
+    render::SceneRenderOptions so;
+    so.width = ro.width;
+    so.height = ro.height;
+    render::Camera cam = render::auto_camera(scene, static_cast<double>(ro.width) / ro.height);
+    if (ro.camera_eye_W_m) {
+      cam.eye = *ro.camera_eye_W_m;
+      cam.target = *ro.camera_target_W_m;
+    }
+    if (Status st = render::write_scene_png(dir + "/scene.png" + tmp_suffix, scene, so, &cam); !st.ok()) {
+      *error = dir + "/scene.png: " + st.message;
+      return false;
+    }
+    if (!commit("scene.png")) return false;
+  }
+  render::PlotOptions po;
+  po.width = ro.width;
+  po.height = ro.height;
+  // xy.png
+  {
+    render::XyPlotSpec xy;
+    xy.title = title;
+    xy.world = world;
+    xy.planned = xy_of(planned);
+    xy.flown = xy_of(series.p_W_m);
+    xy.flown_active = series.active;
+    xy.start = s.uav.start_W_m.head<2>();
+    xy.goal = s.goal_W_m().head<2>();
+    for (size_t i = 0; i + 1 < s.mission.waypoints_W_m.size(); ++i) xy.waypoints.push_back(s.mission.waypoints_W_m[i].head<2>());
+    if (Status st = render::write_xy_plot_png(dir + "/xy.png" + tmp_suffix, xy, po); !st.ok()) {
+      *error = dir + "/xy.png: " + st.message;
+      return false;
+    }
+    if (!commit("xy.png")) return false;
+  }
+  // forces.png
+  {
+    render::ForcePlotSpec fp;
+    fp.title = title + " - total repulsive force";
+    fp.t_s = series.t_s;
+    for (const auto& f : series.f_t) {
+      fp.fx.push_back(f.x());
+      fp.fy.push_back(f.y());
+    }
+    fp.fmag = series.f_t_norm;
+    fp.active = series.active;
+    fp.f_threshold = s.apf.f_threshold;
+    if (Status st = render::write_force_plot_png(dir + "/forces.png" + tmp_suffix, fp, po); !st.ok()) {
+      *error = dir + "/forces.png: " + st.message;
+      return false;
+    }
+    if (!commit("forces.png")) return false;
+  }
+  return true;
+}
+
+std::vector<Vec3> planned_points(const scenario::Scenario& s) {
+  planning::Trajectory traj;
+  std::vector<Vec3> pts;
+  if (!plan_scenario(s, &traj).ok()) return pts;
+  for (const auto& p : traj.sample_uniform(10.0)) pts.push_back(p.p_W_m);
+  return pts;
+}
+
+}  // namespace
+
+bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, const RunResult& r,
+                       const RenderOptions& render, std::string* error) {
+  if (!write_file_atomic(dir + "/scenario.resolved.yaml", scenario::to_resolved_yaml(s, r.resolved_time_limit_s),
+                         error)) {
+    return false;
+  }
+  std::string csv = log_csv_header();
+  csv.reserve(r.log.size() * 330 + csv.size());
+  for (const auto& row : r.log) csv += log_csv_row(row);
+  if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
+  if (render.enabled) {
+    std::vector<Vec3> planned;
+    for (size_t i = 0; i < r.planned_samples.size(); i += 10) planned.push_back(r.planned_samples[i].p_W_m);
+    if (!r.planned_samples.empty()) planned.push_back(r.planned_samples.back().p_W_m);
+    if (!draw_run_images(dir, s, r.summary.method, r.summary.status, series_from_log(r.log), planned, r.last_cloud,
+                         render, error)) {
+      return false;
+    }
+  }
+  // The summary goes last: its presence marks a complete run directory.
+  return write_file_atomic(dir + "/summary.json", summary_json(r.summary), error);
+}
+
+bool write_compare_image(const std::string& dir, const scenario::Scenario& s, const RenderOptions& ro,
+                         std::string* error) {
+  render::ComparePlotSpec cp;
+  cp.title = s.name + " - modified vs conventional APF";
+  cp.world = s.world();
+  cp.planned = xy_of(planned_points(s));
+  cp.start = s.uav.start_W_m.head<2>();
+  cp.goal = s.goal_W_m().head<2>();
+  for (const char* m : {"modified", "conventional"}) {
+    RunSeries series;
+    if (!read_series(dir + "/" + m + "/log.csv", &series, error)) return false;
+    render::XyPath path;
+    path.label = std::string(m) + " (" + read_status(dir + "/" + m + "/summary.json") + ")";
+    path.points = xy_of(series.p_W_m);
+    path.active = series.active;
+    cp.paths.push_back(path);
+  }
+  render::PlotOptions po;
+  po.width = ro.width;
+  po.height = ro.height;
+  if (Status st = render::write_compare_plot_png(dir + "/compare.png.tmp.png", cp, po); !st.ok()) {
+    *error = dir + "/compare.png: " + st.message;
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(dir + "/compare.png.tmp.png", dir + "/compare.png", ec);
+  if (ec) *error = dir + "/compare.png: rename failed";
+  return !ec;
+}
+
+int rerender_run(const std::string& dir, const RenderOptions& render, std::string* error) {
+  const bool is_compare = !fs::exists(dir + "/log.csv") && fs::exists(dir + "/modified/log.csv") &&
+                          fs::exists(dir + "/conventional/log.csv");
+  const std::vector<std::string> runs =
+      is_compare ? std::vector<std::string>{dir + "/modified", dir + "/conventional"} : std::vector<std::string>{dir};
+  scenario::Scenario s;
+  for (const auto& run : runs) {
+    const std::string yaml = run + "/scenario.resolved.yaml";
+    if (!fs::exists(yaml)) {
+      *error = "apfsim render: " + run + ": not a run directory (no scenario.resolved.yaml)";
+      return 2;
+    }
+    if (Status st = scenario::load_scenario(yaml, {}, &s); !st.ok()) {
+      *error = st.message;
+      return 2;
+    }
+    RunSeries series;
+    if (!read_series(run + "/log.csv", &series, error)) return 2;
+    const std::string summary = run + "/summary.json";
+    if (!draw_run_images(run, s, read_method(summary), read_status(summary), series, planned_points(s), {}, render,
+                         error)) {
+      return 1;
+    }
+    std::printf("rendered %s: scene.png, xy.png, forces.png\n", run.c_str());
+  }
+  if (is_compare) {
+    if (!write_compare_image(dir, s, render, error)) return 1;
+    std::printf("rendered %s/compare.png\n", dir.c_str());
+  }
+  return 0;
+}
+
+}  // namespace apfsim::app

@@ -1,0 +1,65 @@
+#include "app/sensing.hpp"
+
+#include "sim/lidar/bullet_ray_caster.hpp"
+#include "sim/lidar/embree_ray_caster.hpp"
+
+#include <exception>
+
+namespace apfsim::app {
+
+sim::LidarConfig lidar_config(const scenario::SensorSpec& s) {
+  sim::LidarConfig c;
+  c.range_max_m = s.range_max_m;
+  c.fov_h_deg = s.fov_h_deg;
+  c.fov_v_deg = s.fov_v_deg;
+  c.channels = s.channels;
+  c.azimuth_step_deg = s.azimuth_step_deg;
+  c.rate_hz = s.rate_hz;
+  c.noise_std_m = s.noise_std_m;
+  return c;
+}
+
+perception::ClusteringConfig clustering_config(const scenario::Scenario& s) {
+  perception::ClusteringConfig c;
+  c.ground_removal = s.ground;
+  c.ground_height_m = s.perception.ground_height_m;
+  c.voxel_m = s.perception.voxel_m;
+  c.tolerance_m = s.apf.cluster_tolerance_m;
+  c.min_points = s.perception.min_points;
+  c.max_points = s.perception.max_points;
+  return c;
+}
+
+Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* physics,
+                       std::unique_ptr<Sensing>* out) {
+  auto sensing = std::unique_ptr<Sensing>(new Sensing());
+  try {
+    std::shared_ptr<sim::RayCaster> caster;
+    if (s.sim.raycaster == "bullet") {
+      if (physics == nullptr) return Status::Error(Status::Code::kInvalidInput, "bullet ray caster needs the physics world");
+      sim::BulletRayCaster::Options o;
+      o.ignore = physics->vehicle_object();
+      caster = std::make_shared<sim::BulletRayCaster>(physics->collision_world(), o);
+    } else {
+      caster = std::make_shared<sim::EmbreeRayCaster>(s.world());
+    }
+    sensing->lidar_ = std::make_unique<sim::Lidar>(lidar_config(s.sensor), caster);
+  } catch (const std::exception& e) {
+    return Status::Error(Status::Code::kInvalidInput, std::string("sensor: ") + e.what());
+  }
+  sensing->clustering_ = clustering_config(s);
+  sensing->backend_ =
+      s.perception.backend == "pcl" ? perception::ClusteringBackend::kPcl : perception::ClusteringBackend::kFast;
+  // The sensor's noise stream is its own, derived from the scenario seed.
+  sensing->rng_.seed(s.seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
+  *out = std::move(sensing);
+  return Status::Ok();
+}
+
+const std::vector<PerceivedObstacle>& Sensing::scan(const Vec3& p_W_m, const Mat3& R_WS) {
+  lidar_->scan(p_W_m, R_WS, &rng_, &scan_);
+  obstacles_ = perception::cluster(scan_.points_W_m, p_W_m, clustering_, backend_);
+  return obstacles_;
+}
+
+}  // namespace apfsim::app

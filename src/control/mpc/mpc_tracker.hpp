@@ -1,0 +1,198 @@
+// MPC trajectory tracker with a constant-snap virtual UAV (paper Sec. III-E,
+// Eq. 8; after the MRS UAV system's MPC tracker).
+//
+// Each axis (x, y, z) is an independent chain of four integrators with state
+// [p, v, a, j] and input snap s, discretised exactly for piecewise-constant
+// snap over a step h:
+//   p+ = p + v h + a h^2/2 + j h^3/6 + s h^4/24
+//   v+ = v + a h + j h^2/2 + s h^3/6
+//   a+ = a + j h + s h^2/2
+//   j+ = j + s h
+// The horizon has N steps: the first of dt_first_s (the 100 Hz control
+// period), the other N-1 of dt_rest_s. Predicted state i (i = 1..N) lies at
+// t + dt_first + (i-1) dt_rest, where the caller's reference sample i-1 is.
+//
+// Cost per axis (sum over i = 1..N, k = 0..N-1):
+//   q_p (p_i - r_i)^2 + q_v (v_i - rv_i)^2 + q_a a_i^2 + q_j j_i^2 + P w_k s_k^2
+// where w_k = dt_k / dt_rest_s when scale_input_weight_by_dt (default) so the
+// snap penalty approximates the time integral of s^2; without it the short
+// first step would be penalised 20x more than its influence and the applied
+// snap would be a small fraction of the planned one (sluggish tracking).
+// Hard constraints: |v_i| <= v_max, |a_i| <= a_max, |j_i| <= j_max on every
+// predicted state, |s_k| <= s_max on every input.
+//
+// Condensing: predicted states are X = Phi x0 + Gamma u, so the QP is in the
+// N inputs only. Its Hessian and constraint matrix depend on the config only;
+// configure() builds them and factors them (see qp/dense_qp.hpp) once. A tick
+// builds the gradient and bounds (O(N^2)) and runs the warm-started QP.
+//
+// Extra constraint points: the predicted states lie 0.2 s apart, but the
+// next ticks execute the start of the plan on the 10 ms grid. With the 0.2 s
+// grid alone the plan may cross a bound between samples or reach it with an
+// outward derivative, and a few ticks later the QP is infeasible. So v, a, j
+// are also constrained every 10 ms up to 0.21 s ("near" points, exactly the
+// states the next 20 ticks will output) and every 50 ms up to 1.21 s.
+//
+// Infeasibility (the initial state violates a limit, e.g. after reset(); or
+// the moving grid leaves no exact solution): the hard QP is then provably
+// infeasible and the tick re-solves a softened QP with six slacks >= 0, one
+// per quantity (v, a, j) for the near points and one for the others, with
+// L1 + L2 (exact) penalties, soft_penalty_near >> soft_penalty_far. The
+// setpoints the next ticks output therefore leave the limits only when the
+// dynamics force it (a start outside them), and come back as fast as the
+// snap bound allows; far-horizon slack absorbs grid effects. The softened
+// QP is always feasible. The tick still returns Ok (the setpoint is the
+// optimal, dynamically consistent one); last_softened() reports it.
+//
+// If the QP does not converge (iteration limit) or is not finite, the tick
+// returns kNotConverged / kNonFinite but still outputs a safe setpoint: the
+// snap the last successful plan had for the next step (0 after reset),
+// clipped to +-s_max, and the new v, a, j clamped to max(limit, |previous|)
+// (never pushed further out of bounds).
+#pragma once
+
+#include "control/qp/dense_qp.hpp"
+#include "core/types.hpp"
+
+#include <array>
+#include <vector>
+
+namespace apfsim::control {
+
+struct MpcConfig {
+  int horizon = 40;           // N, prediction steps
+  double dt_first_s = 0.01;   // first step = control period [s]
+  double dt_rest_s = 0.2;     // remaining N-1 steps [s]
+
+  // Cost weights per axis (x, y, z).
+  Vec3 q_position = Vec3::Constant(1.0);     // on (p - r)^2            [1/m^2]
+  Vec3 q_velocity = Vec3::Constant(0.3);     // on (v - rv)^2, rv = 0 unless given [s^2/m^2]
+                                             // (damping: removes overshoot, no ramp lag)
+  Vec3 q_acceleration = Vec3::Zero();        // on a^2                  [s^4/m^2]
+  Vec3 q_jerk = Vec3::Zero();                // on j^2                  [s^6/m^2]
+  Vec3 p_snap = Vec3::Constant(1e-4);        // on s^2 per dt_rest_s    [s^8/m^2]
+  bool scale_input_weight_by_dt = true;      // w_k = dt_k / dt_rest_s (see header)
+
+  // Box limits per axis (symmetric). v and a normally come from the scenario
+  // (set_limits()). j and s suit a 9.5 kg, 1.2 m quad whose attitude loop has
+  // ~6 rad/s bandwidth: 10 m/s^3 is a tilt rate of ~1 rad/s at 1 g (95 N/s of
+  // thrust change vertically, far inside the 0.05 s motor lag), and 40 m/s^4
+  // reverses that jerk in 0.5 s, so the setpoints stay trackable.
+  Vec3 v_max_mps = Vec3::Constant(2.0);      // [m/s]   (AxisLimits default)
+  Vec3 a_max_mps2 = Vec3::Constant(1.0);     // [m/s^2] (AxisLimits default)
+  Vec3 j_max_mps3 = Vec3::Constant(10.0);    // [m/s^3]
+  Vec3 s_max_mps4 = Vec3::Constant(40.0);    // [m/s^4]
+
+  // Extra constraint points between the predicted states (times from now):
+  // the next ticks execute the start of the plan on a 10 ms grid, and the
+  // 0.2 s grid alone lets the plan cross a bound between two samples or
+  // arrive at it with an outward derivative, which makes later ticks
+  // infeasible. Defaults: 19 points at 10 ms inside the first long step and
+  // 15 at 50 ms up to 1.21 s: 74 points, 222 rows per axis, plus 53
+  // intersample rows (below) = 275 general rows. Spacing 0 = off.
+  double fine_constraint_spacing_s = 0.01;
+  double fine_constraint_until_s = 0.21;
+  double medium_constraint_spacing_s = 0.05;
+  double medium_constraint_until_s = 1.21;
+  // Rows |a_i + (h_i/2) j_i| <= a_max at points followed by a gap h_i > the
+  // fine spacing: with them a stays within a_max in continuous time (no
+  // overshoot hidden between constraint points).
+  bool intersample_acceleration_rows = true;
+
+  // Reference governor: each reference sample is clipped to within
+  // v_max * (t_i + margin) of the current position (per axis). Unreachable
+  // references give the same full-speed plan either way; clipping keeps the
+  // QP well scaled and fast after far-away jumps. 0 disables.
+  double reference_clip_margin_s = 1.0;  // [s]
+
+  // QP solver.
+  int max_qp_iterations = 500;               // active-set changes per axis and tick (cold far
+                                             // jumps need up to ~250; steady tracking 0-2)
+  double qp_primal_tolerance = 1e-9;         // row violation accepted [row units]
+
+  // Softened re-solve (only when the hard QP is infeasible). Penalties are
+  // L1 weights per unit of slack (the L2 weight is the same number).
+  double soft_near_until_s = 0.21;     // points up to this time use the near slack [s]
+  double soft_penalty_near = 1e6;      // near slacks: effectively hard
+  double soft_penalty_far = 1e3;       // far slacks
+
+  // Sets v_max_mps / a_max_mps2 from the scenario limits.
+  void set_limits(const AxisLimits& lim) {
+    v_max_mps = lim.v_max_mps;
+    a_max_mps2 = lim.a_max_mps2;
+  }
+};
+
+class MpcTracker {
+ public:
+  // Validates the config, builds and factors the condensed QPs. Not per-tick.
+  Status configure(const MpcConfig& config);
+  // Sets the virtual vehicle (p, v, a, j, yaw, t) and clears warm starts.
+  void reset(const TrajectoryPoint& initial);
+  // One 100 Hz tick: ref_p_W_m has `horizon` samples at t + dt_first +
+  // i*dt_rest. Writes the virtual vehicle after dt_first into *setpoint (and
+  // state()). On a bad reference (size, NaN) the vehicle is brought to a stop
+  // around its current position and kInvalidInput is returned.
+  Status step(const std::vector<Vec3>& ref_p_W_m, TrajectoryPoint* setpoint);
+  // Same with reference velocities (used with q_velocity); same size.
+  Status step(const std::vector<Vec3>& ref_p_W_m, const std::vector<Vec3>& ref_v_W_mps,
+              TrajectoryPoint* setpoint);
+
+  const TrajectoryPoint& state() const { return state_; }
+  // Yaw copied into the setpoints (the MPC is translational only).
+  void set_yaw(double yaw_rad) { state_.yaw_rad = yaw_rad; }
+  int last_iterations() const { return last_iterations_; }  // QP iterations, all axes
+  int last_iterations(int axis) const { return axis_iterations_[axis]; }
+  bool last_softened() const { return last_softened_; }     // any axis used the soft QP
+  const MpcConfig& config() const { return config_; }
+  bool configured() const { return configured_; }
+  // Time offsets of the reference samples from the current time [s].
+  std::vector<double> reference_offsets_s() const;
+  // Predicted positions of the last solved plan (N per axis, world frame).
+  void predicted_positions(std::vector<Vec3>* out) const;
+
+  // Exact constant-snap transition for one step of length h.
+  static Eigen::Matrix4d transition(double h);
+  static Eigen::Vector4d input_vector(double h);
+
+ private:
+  struct Axis {
+    // Condensed model in the scaled inputs z (u_k = sigma_k z_k).
+    Eigen::MatrixXd Phi;     // 4N x 4 : predicted [p v a j] per step from x0
+    Eigen::MatrixXd Gamma;   // 4N x N : ... from z
+    Eigen::MatrixXd Gx;      // N x 4  : gradient term from x0
+    Eigen::MatrixXd Fp;      // N x N  : gradient term from position references
+    Eigen::MatrixXd Fv;      // N x N  : gradient term from velocity references
+    Eigen::MatrixXd PhiC;    // mc x 4 : constrained rows [v..; a..; j..] from x0
+    Eigen::VectorXd limit;   // mc     : per-row limit
+    Eigen::VectorXd zmax;    // N      : |z_k| <= zmax_k
+    DenseQpSolver hard, soft;
+    // Work vectors (sized in configure()).
+    Eigen::VectorXd g, lb, ub, lo, hi, rp, rv, cx;
+    Eigen::VectorXd gs, lbs, ubs, los, his;
+    QpResult res, res_soft;
+    Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+    Eigen::VectorXd plan_z;  // last plan (scaled inputs)
+    double fallback_u = 0.0; // snap of the last successful plan for the next step
+  };
+
+  Status build_axis(int axis);
+  Status solve_axis(int axis, bool with_velocity, double* u0, bool* softened, int* iterations);
+
+  MpcConfig config_;
+  bool configured_ = false;
+  int N_ = 0;
+  std::vector<double> dt_;     // step lengths
+  std::vector<double> sigma_;  // input scaling u = sigma z
+  std::vector<double> t_ref_;  // time of predicted state i+1 from now
+  Eigen::Matrix4d A0_ = Eigen::Matrix4d::Identity();
+  Eigen::Vector4d B0_ = Eigen::Vector4d::Zero();
+  std::array<Axis, 3> axes_;
+  TrajectoryPoint state_;
+  int last_iterations_ = 0;
+  std::array<int, 3> axis_iterations_{{0, 0, 0}};
+  bool last_softened_ = false;
+  std::vector<Vec3> hold_ref_;  // stop-in-place reference for invalid input
+};
+
+}  // namespace apfsim::control

@@ -1,0 +1,425 @@
+#include "control/qp/dense_qp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace apfsim::control {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool all_finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+// NaN-free check for bounds: +-inf allowed, NaN not.
+bool no_nan(const Eigen::VectorXd& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (std::isnan(v(i))) return false;
+  }
+  return true;
+}
+}  // namespace
+
+Status DenseQpSolver::setup(const Eigen::MatrixXd& H, const Eigen::MatrixXd& A,
+                            const QpSettings& settings) {
+  n_ = 0;
+  mA_ = 0;
+  k_ = 0;
+  warm_.clear();
+  factor_valid_ = false;
+  if (H.rows() == 0 || H.rows() != H.cols()) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: H must be square and non-empty");
+  }
+  if (A.rows() > 0 && A.cols() != H.rows()) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: A must have as many columns as H");
+  }
+  if (!all_finite(H) || !all_finite(A)) {
+    return Status::Error(Status::Code::kNonFinite, "qp: H or A not finite");
+  }
+  if (settings.max_iterations < 1 || !(settings.primal_tolerance > 0.0) ||
+      !(settings.dependency_tolerance > 0.0)) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: invalid settings");
+  }
+  const int n = static_cast<int>(H.rows());
+  const int mA = static_cast<int>(A.rows());
+  const double hnorm = H.cwiseAbs().maxCoeff();
+  if ((H - H.transpose()).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, hnorm)) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: H is not symmetric");
+  }
+  H_ = 0.5 * (H + H.transpose());
+  Eigen::LLT<Eigen::MatrixXd> llt(H_);
+  if (llt.info() != Eigen::Success) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: H is not positive definite");
+  }
+  Hinv_ = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  Hinv_ = (0.5 * (Hinv_ + Hinv_.transpose())).eval();
+  if (!Hinv_.allFinite()) {
+    return Status::Error(Status::Code::kNonFinite, "qp: H inverse not finite");
+  }
+
+  row_scale_A_.resize(mA);
+  A_.resize(mA, n);
+  for (int i = 0; i < mA; ++i) {
+    const double nrm = A.row(i).norm();
+    if (!(nrm > 0.0)) {
+      return Status::Error(Status::Code::kInvalidInput, "qp: A has a zero row");
+    }
+    row_scale_A_(i) = 1.0 / nrm;
+    A_.row(i) = A.row(i) * row_scale_A_(i);
+  }
+  MA_ = Hinv_ * A_.transpose();
+
+  settings_ = settings;
+  n_ = n;
+  mA_ = mA;
+  const int m = n + mA;
+  warm_.reserve(n);
+  act_row_.assign(n, 0);
+  act_side_.assign(n, 0);
+  in_active_.assign(m, 0);
+  mu_.setZero(n);
+  L_.setZero(n, n);
+  x_.setZero(n);
+  x0_.setZero(n);
+  z_.setZero(n);
+  mp_.setZero(n);
+  v_.setZero(n);
+  l_.setZero(n);
+  r_.setZero(n);
+  w_.setZero(n);
+  sA_.setZero(mA);
+  lo_.setZero(m);
+  hi_.setZero(m);
+  return Status::Ok();
+}
+
+double DenseQpSolver::row_dot(int row, const Eigen::Ref<const Eigen::VectorXd>& v) const {
+  return row < n_ ? v(row) : A_.row(row - n_).dot(v);
+}
+
+double DenseQpSolver::beta(int row, int side) const { return side > 0 ? hi_(row) : -lo_(row); }
+
+double DenseQpSolver::compute_add_direction(int row, int side, double* gpp_out) {
+  mp_.noalias() = static_cast<double>(side) * hinv_row(row);
+  for (int a = 0; a < k_; ++a) {
+    v_(a) = static_cast<double>(act_side_[a]) * row_dot(act_row_[a], mp_);
+  }
+  auto l = l_.head(k_);
+  l = v_.head(k_);
+  auto Lk = L_.topLeftCorner(k_, k_);
+  if (k_ > 0) Lk.triangularView<Eigen::Lower>().solveInPlace(l);
+  auto r = r_.head(k_);
+  r = l;
+  if (k_ > 0) Lk.triangularView<Eigen::Lower>().transpose().solveInPlace(r);
+  const double gpp = static_cast<double>(side) * row_dot(row, mp_);
+  *gpp_out = gpp;
+  return gpp - l.squaredNorm();
+}
+
+void DenseQpSolver::append_active(int row, int side, double curvature, double mu) {
+  // New last row of the Cholesky factor: [l' sqrt(curvature)].
+  for (int c = 0; c < k_; ++c) L_(k_, c) = l_(c);
+  L_(k_, k_) = std::sqrt(curvature);
+  act_row_[k_] = row;
+  act_side_[k_] = side;
+  mu_(k_) = mu;
+  in_active_[row] = 1;
+  ++k_;
+}
+
+void DenseQpSolver::remove_active(int pos) {
+  const int k = k_;
+  const int q = k - 1 - pos;  // size of the trailing block after removal
+  for (int j = 0; j < q; ++j) w_(j) = L_(pos + 1 + j, pos);
+  for (int i = pos + 1; i < k; ++i) {
+    for (int c = 0; c < pos; ++c) L_(i - 1, c) = L_(i, c);
+    for (int c = pos + 1; c <= i; ++c) L_(i - 1, c - 1) = L_(i, c);
+  }
+  // Rank-one update of the trailing block: L33 L33' + w w'.
+  for (int j = 0; j < q; ++j) {
+    const int jj = pos + j;
+    const double Ljj = L_(jj, jj);
+    const double wj = w_(j);
+    const double rr = std::hypot(Ljj, wj);
+    const double c = rr / Ljj;
+    const double s = wj / Ljj;
+    L_(jj, jj) = rr;
+    for (int i = j + 1; i < q; ++i) {
+      const int ii = pos + i;
+      L_(ii, jj) = (L_(ii, jj) + s * w_(i)) / c;
+      w_(i) = c * w_(i) - s * L_(ii, jj);
+    }
+  }
+  in_active_[act_row_[pos]] = 0;
+  for (int a = pos; a < k - 1; ++a) {
+    act_row_[a] = act_row_[a + 1];
+    act_side_[a] = act_side_[a + 1];
+    mu_(a) = mu_(a + 1);
+  }
+  --k_;
+}
+
+void DenseQpSolver::solve_working_set_eqp() {
+  // S mu = N_W' x0 - beta_W ;  x = x0 - sum_a mu_a m_a
+  for (int a = 0; a < k_; ++a) {
+    const int s = act_side_[a];
+    mu_(a) = static_cast<double>(s) * row_dot(act_row_[a], x0_) - beta(act_row_[a], s);
+  }
+  if (k_ > 0) {
+    auto mu = mu_.head(k_);
+    auto Lk = L_.topLeftCorner(k_, k_);
+    Lk.triangularView<Eigen::Lower>().solveInPlace(mu);
+    Lk.triangularView<Eigen::Lower>().transpose().solveInPlace(mu);
+  }
+  x_ = x0_;
+  for (int a = 0; a < k_; ++a) {
+    x_.noalias() -= (mu_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
+  }
+}
+
+void DenseQpSolver::refine_working_set_eqp(const Eigen::VectorXd& g) {
+  // Residuals r1 = H x + g + N mu, r2 = N' x - beta; correction
+  //   dmu = S^-1 (r2 - N' H^-1 r1),  dx = -H^-1 (r1 + N dmu).
+  z_.noalias() = H_ * x_;
+  z_ += g;
+  for (int a = 0; a < k_; ++a) {
+    const int row = act_row_[a];
+    const double c = mu_(a) * static_cast<double>(act_side_[a]);
+    if (row < n_) {
+      z_(row) += c;
+    } else {
+      z_.noalias() += c * A_.row(row - n_).transpose();
+    }
+  }
+  mp_.noalias() = Hinv_ * z_;  // H^-1 r1
+  for (int a = 0; a < k_; ++a) {
+    const int row = act_row_[a];
+    const double s = static_cast<double>(act_side_[a]);
+    r_(a) = (s * row_dot(row, x_) - beta(row, act_side_[a])) - s * row_dot(row, mp_);
+  }
+  if (k_ > 0) {
+    auto dmu = r_.head(k_);
+    auto Lk = L_.topLeftCorner(k_, k_);
+    Lk.triangularView<Eigen::Lower>().solveInPlace(dmu);
+    Lk.triangularView<Eigen::Lower>().transpose().solveInPlace(dmu);
+  }
+  x_ -= mp_;
+  for (int a = 0; a < k_; ++a) {
+    x_.noalias() -= (r_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
+    mu_(a) += r_(a);
+  }
+}
+
+void DenseQpSolver::finalize(const Eigen::VectorXd& g, QpResult* result) {
+  result->x = x_;
+  result->y_box.setZero(n_);
+  result->y_A.setZero(mA_);
+  for (int a = 0; a < k_; ++a) {
+    const int row = act_row_[a];
+    const double y = static_cast<double>(act_side_[a]) * mu_(a);
+    if (row < n_) {
+      result->y_box(row) = y;
+    } else {
+      result->y_A(row - n_) = y * row_scale_A_(row - n_);
+    }
+  }
+  z_.noalias() = H_ * x_;
+  result->objective = 0.5 * x_.dot(z_) + g.dot(x_);
+  result->active_rows = k_;
+}
+
+// Per-solve messages are at most 15 characters: they fit std::string's small
+// buffer, so even failing solves do not allocate.
+Status DenseQpSolver::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
+                            const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
+                            const Eigen::VectorXd& uA, QpResult* result, bool warm_start) {
+  if (result == nullptr) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: null result");
+  }
+  result->iterations = 0;
+  if (n_ == 0) {
+    result->status = Status::Error(Status::Code::kInvalidInput, "qp: not set up");
+    return result->status;
+  }
+  if (g.size() != n_ || lb.size() != n_ || ub.size() != n_ || lA.size() != mA_ ||
+      uA.size() != mA_) {
+    result->status = Status::Error(Status::Code::kInvalidInput, "qp: bad sizes");
+    return result->status;
+  }
+  if (!g.allFinite() || !no_nan(lb) || !no_nan(ub) || !no_nan(lA) || !no_nan(uA)) {
+    result->status = Status::Error(Status::Code::kNonFinite, "qp: NaN input");
+    return result->status;
+  }
+  for (int i = 0; i < n_; ++i) {
+    if (lb(i) > ub(i)) {
+      result->status = Status::Error(Status::Code::kInfeasible, "qp: lb > ub");
+      return result->status;
+    }
+  }
+  for (int i = 0; i < mA_; ++i) {
+    if (lA(i) > uA(i)) {
+      result->status = Status::Error(Status::Code::kInfeasible, "qp: lA > uA");
+      return result->status;
+    }
+  }
+  lo_.head(n_) = lb;
+  hi_.head(n_) = ub;
+  lo_.tail(mA_) = lA.cwiseProduct(row_scale_A_);
+  hi_.tail(mA_) = uA.cwiseProduct(row_scale_A_);
+
+  int iterations = 0;
+  const int max_it = settings_.max_iterations;
+  const double tol = settings_.primal_tolerance;
+  const double dep_tol = settings_.dependency_tolerance;
+
+  x0_.noalias() = -Hinv_ * g;
+
+  if (warm_start && factor_valid_) {
+    // The working set of the previous solve is still factored (S depends on
+    // W only): keep it, minus rows whose active side is now unbounded.
+    for (int a = k_ - 1; a >= 0; --a) {
+      if (!std::isfinite(beta(act_row_[a], act_side_[a]))) remove_active(a);
+    }
+  } else {
+    for (int a = 0; a < k_; ++a) in_active_[act_row_[a]] = 0;
+    k_ = 0;
+    if (warm_start) {
+      // Factor the given working set (skipping invalid or dependent rows).
+      const int m = n_ + mA_;
+      for (const ActiveRow& w : warm_) {
+        if (k_ >= n_) break;
+        if (w.row < 0 || w.row >= m || (w.side != 1 && w.side != -1)) continue;
+        if (in_active_[w.row]) continue;
+        if (!std::isfinite(beta(w.row, w.side))) continue;
+        double gpp = 0.0;
+        const double curv = compute_add_direction(w.row, w.side, &gpp);
+        if (!(curv > dep_tol * gpp)) continue;
+        append_active(w.row, w.side, curv, 0.0);
+      }
+    }
+  }
+  // Make the start dual feasible: drop the most negative multiplier until none is.
+  while (k_ > 0) {
+    solve_working_set_eqp();
+    int worst = -1;
+    double worst_mu = 0.0;
+    for (int a = 0; a < k_; ++a) {
+      if (mu_(a) < worst_mu) {
+        worst_mu = mu_(a);
+        worst = a;
+      }
+    }
+    if (worst < 0) break;
+    remove_active(worst);
+    ++iterations;
+  }
+  if (k_ == 0) x_ = x0_;
+
+  Status status = Status::Ok();
+  bool done = false;
+  while (!done) {
+    // Most violated row outside the working set (rows are unit-norm).
+    if (mA_ > 0) sA_.noalias() = A_ * x_;
+    int p = -1;
+    int sp = 0;
+    double best = 0.0;
+    const bool rel = settings_.select_relative_to_range;
+    for (int i = 0; i < n_ + mA_; ++i) {
+      if (in_active_[i]) continue;
+      const double si = i < n_ ? x_(i) : sA_(i - n_);
+      const double up = si - hi_(i);
+      const double dn = lo_(i) - si;
+      if (up <= tol && dn <= tol) continue;
+      double w = 1.0;
+      if (rel) {
+        const double range = hi_(i) - lo_(i);
+        if (std::isfinite(range)) w = 1.0 / std::max(range, 1e-9);
+      }
+      if (up > tol && up * w > best) {
+        best = up * w;
+        p = i;
+        sp = 1;
+      } else if (dn > tol && dn * w > best) {
+        best = dn * w;
+        p = i;
+        sp = -1;
+      }
+    }
+    if (p < 0) break;  // primal feasible: optimal
+    if (!x_.allFinite()) {
+      status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
+      break;
+    }
+    if (iterations >= max_it) {
+      status = Status::Error(Status::Code::kNotConverged, "qp: iter limit");
+      break;
+    }
+
+    // Add (p, sp), possibly after dropping working rows (partial steps).
+    double mu_p = 0.0;
+    while (true) {
+      double gpp = 0.0;
+      const double curv = compute_add_direction(p, sp, &gpp);
+      const double viol = static_cast<double>(sp) * row_dot(p, x_) - beta(p, sp);
+      const bool dependent = !(curv > dep_tol * gpp) || k_ >= n_;
+      const double t1 = dependent ? kInf : std::max(0.0, viol) / curv;
+      double t2 = kInf;
+      int drop = -1;
+      for (int a = 0; a < k_; ++a) {
+        if (r_(a) > 1e-12) {
+          const double ratio = mu_(a) / r_(a);
+          if (ratio < t2) {
+            t2 = ratio;
+            drop = a;
+          }
+        }
+      }
+      if (!std::isfinite(t1) && drop < 0) {
+        status = Status::Error(Status::Code::kInfeasible, "qp: infeasible");
+        done = true;
+        break;
+      }
+      const bool full = t1 <= t2;
+      const double t = full ? t1 : t2;
+      if (!dependent) {
+        // z = -(m_p - M_W r)
+        z_ = -mp_;
+        for (int a = 0; a < k_; ++a) {
+          z_.noalias() += (r_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
+        }
+        x_.noalias() += t * z_;
+      }
+      for (int a = 0; a < k_; ++a) mu_(a) = std::max(0.0, mu_(a) - t * r_(a));
+      mu_p += t;
+      ++iterations;
+      if (full) {
+        append_active(p, sp, curv, mu_p);
+        break;
+      }
+      remove_active(drop);
+      if (iterations >= max_it) {
+        status = Status::Error(Status::Code::kNotConverged, "qp: iter limit");
+        done = true;
+        break;
+      }
+    }
+  }
+
+  if (status.ok()) {
+    // Clean recomputation of the multipliers and x from the final working set,
+    // then iterative refinement of the KKT system with the exact H (the cached
+    // inverse carries an error of order cond(H) * eps).
+    solve_working_set_eqp();
+    for (int it = 0; it < settings_.refinement_steps; ++it) refine_working_set_eqp(g);
+    if (!x_.allFinite()) status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
+  }
+  warm_.clear();
+  for (int a = 0; a < k_; ++a) warm_.push_back(ActiveRow{act_row_[a], act_side_[a]});
+  factor_valid_ = true;
+  finalize(g, result);
+  result->iterations = iterations;
+  result->status = status;
+  return status;
+}
+
+}  // namespace apfsim::control
