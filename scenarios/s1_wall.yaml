@@ -26,3 +26,6 @@ apf:
   d0: 15.0
   cluster_tolerance: 1.0
   f_threshold: 0.2
+  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
+  # flies (README, "The APF supervisor"). 1 is the literal mapping.
+  velocity_gain: 10.0

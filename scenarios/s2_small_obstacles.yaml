@@ -18,12 +18,15 @@ mission:
 world:
   ground: true
   obstacles:
-    - cylinder: {radius: 0.3, height: 3.0, xyz: [14, -4.0, 1.5]}
-    - box: {size: [0.8, 0.8, 2.5], xyz: [22, 4.5, 1.25], rpy: [0, 0, 0.4]}
-    - sphere: {radius: 0.5, xyz: [30, -5.0, 1.5]}
+    - cylinder: {radius: 0.3, height: 3.0, xyz: [15, -10.5, 1.5]}
+    - box: {size: [0.8, 0.8, 2.5], xyz: [27, 10.5, 1.25], rpy: [0, 0, 0.4]}
+    - sphere: {radius: 0.5, xyz: [38, -10.0, 1.5]}
 apf:
   k_rt: 153.0
   k_rr: 1720.0
   d0: 15.0
   cluster_tolerance: 1.0
   f_threshold: 0.2
+  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
+  # flies (README, "The APF supervisor"). 1 is the literal mapping.
+  velocity_gain: 10.0

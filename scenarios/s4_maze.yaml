@@ -18,17 +18,21 @@ mission:
 world:
   ground: true
   obstacles:
-    - box: {size: [24, 0.4, 5], xyz: [10, -7, 2.5]}
-    - box: {size: [14, 0.4, 5], xyz: [7, 7, 2.5]}
-    - mesh: {file: ../assets/meshes/l_wall.stl, xyz: [32, -3, 0], rpy: [0, 0, 1.5708], scale: 1.0}
-    - mesh: {file: ../assets/meshes/rubble.obj, xyz: [11, 4.5, 0], rpy: [0, 0, 0.3], scale: 0.6}
-    - cylinder: {radius: 0.6, height: 6, xyz: [24, 5, 3]}
-    - sphere: {radius: 1.2, xyz: [36, 10, 2]}
-    - box: {size: [0.4, 12, 5], xyz: [52, 16, 2.5]}
-    - box: {size: [20, 0.4, 5], xyz: [40, 23, 2.5]}
+    - box: {size: [26, 0.4, 5], xyz: [11, -8, 2.5]}                 # south wall of the first corridor
+    - box: {size: [16, 0.4, 5], xyz: [6, 8, 2.5]}                   # north wall of the first corridor
+    - mesh: {file: ../assets/meshes/rubble.obj, xyz: [11, 5.5, 0], rpy: [0, 0, 0.3], scale: 0.6}
+    - mesh: {file: ../assets/meshes/l_wall.stl, xyz: [33, -4, 0], rpy: [0, 0, 1.5708], scale: 1.0}
+    - cylinder: {radius: 0.6, height: 6, xyz: [29, 6.5, 3]}
+    - sphere: {radius: 1.2, xyz: [37, 11.5, 2]}
+    - box: {size: [0.4, 14, 5], xyz: [54, 16, 2.5]}                 # east wall behind the goal
+    - box: {size: [24, 0.4, 5], xyz: [40, 25, 2.5]}                 # north wall of the last corridor
+    - box: {size: [3, 3, 3], xyz: [16, -4.5, 1.5], rpy: [0, 0, 0.5]}  # a block inside the first corridor
 apf:
   k_rt: 800.0
   k_rr: 0.5
   d0: 10.0
   cluster_tolerance: 1.0
   f_threshold: 1.0
+  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
+  # flies (README, "The APF supervisor"). 1 is the literal mapping.
+  velocity_gain: 10.0

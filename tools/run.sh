@@ -12,5 +12,5 @@ for s in scenarios/s1_wall.yaml scenarios/s2_small_obstacles.yaml scenarios/s3_c
   name=$(basename "$s" .yaml)
   build/apfsim compare "$s" --out "runs/$name" "$@"
 done
-python3 tools/summarize_runs.py runs > runs/summary.md
+tools/summarize_runs.sh runs > runs/summary.md
 cat runs/summary.md

@@ -212,7 +212,16 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.apf_active = active;
     if (active) {
       // F_t as a velocity command (m/s), saturated per axis at v_max.
+      v_cmd = s.apf.velocity_gain * v_cmd;
       v_cmd = v_cmd.cwiseMax(-s.uav.limits.v_max_mps).cwiseMin(s.uav.limits.v_max_mps);
+      // Altitude floor: the ground is removed from the clusters, so nothing
+      // in the field stops a descent. Below min_altitude (or about to cross
+      // it within 1 s) the commanded descent rate is limited to reach the
+      // floor, never to pass it.
+      if (s.ground && v_cmd.z() < 0.0) {
+        const double room_m = stack.setpoint().p_W_m.z() - s.apf.min_altitude_m;
+        v_cmd.z() = std::max(v_cmd.z(), std::min(0.0, room_m / 1.0));
+      }
       stack.set_velocity_reference(v_cmd);
       if (!was_active) ++sum.apf_activations;
       sum.apf_active_s += dt_c;

@@ -4,7 +4,13 @@
 #include "sim/mesh_loader.hpp"
 #include "sim/vehicle_model.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
+
+#if __has_include(<console_bridge/console.h>)
+#include <console_bridge/console.h>  // urdfdom logs parse errors through it
+#define APFSIM_HAVE_CONSOLE_BRIDGE 1
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -12,9 +18,11 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace apfsim::scenario {
 
@@ -43,9 +51,291 @@ size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 std::string fmt(double v) {
+  if (std::isfinite(v) && std::floor(v) == v && std::abs(v) <= 9007199254740992.0) {
+    return std::to_string(static_cast<std::int64_t>(v));  // whole numbers exactly, never 9.00719925474e+15
+  }
   std::ostringstream os;
   os << std::setprecision(12) << v;
   return os.str();
+}
+
+// A value from the file as shown in a message: control characters escaped
+// (messages are one line), long values cut at a UTF-8 boundary.
+std::string shown(const std::string& s, size_t max_bytes = 80) {
+  std::string out;
+  const size_t n = std::min(s.size(), max_bytes);
+  size_t cut = n;
+  if (n < s.size()) {
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // not mid-character
+  }
+  for (size_t i = 0; i < cut; ++i) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  if (cut < s.size()) out += "...";
+  return out;
+}
+
+std::string line_of(const std::string& text, size_t offset) {
+  return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+std::string hex_byte(unsigned char c) {
+  static const char* hex = "0123456789ABCDEF";
+  return std::string("0x") + hex[c >> 4] + hex[c & 15];
+}
+
+// YAML streams are Unicode text; apfsim reads UTF-8 only. Returns "" or the
+// problem.
+std::string check_encoding(const std::string& t) {
+  const auto* b = reinterpret_cast<const unsigned char*>(t.data());
+  const size_t n = t.size();
+  if ((n >= 2 && ((b[0] == 0xFE && b[1] == 0xFF) || (b[0] == 0xFF && b[1] == 0xFE))) ||
+      (n >= 4 && b[0] == 0 && b[1] == 0 && b[2] == 0xFE && b[3] == 0xFF)) {
+    return "encoded as UTF-16 or UTF-32; save it as UTF-8";
+  }
+  size_t i = 0;
+  while (i < n) {
+    const unsigned char c = b[i];
+    if (c < 0x80) {
+      if (c == 0) return "contains a NUL byte at line " + line_of(t, i) + "; not a text file";
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+        return "contains the control character " + hex_byte(c) + " at line " + line_of(t, i) + "; not a text file";
+      }
+      ++i;
+      continue;
+    }
+    size_t len = 0;
+    unsigned cp = 0;
+    if (c >= 0xC2 && c <= 0xDF) {
+      len = 2;
+      cp = c & 0x1F;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      len = 3;
+      cp = c & 0x0F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      len = 4;
+      cp = c & 0x07;
+    }
+    bool ok = len != 0 && i + len <= n;
+    for (size_t k = 1; ok && k < len; ++k) {
+      ok = (b[i + k] & 0xC0) == 0x80;
+      cp = (cp << 6) | (b[i + k] & 0x3F);
+    }
+    // Overlong forms, UTF-16 surrogates and code points past U+10FFFF.
+    if (ok && ((len == 3 && (cp < 0x800 || (cp >= 0xD800 && cp <= 0xDFFF))) || (len == 4 && (cp < 0x10000 || cp > 0x10FFFF)))) {
+      ok = false;
+    }
+    if (!ok) return "not UTF-8 text (invalid byte " + hex_byte(c) + " at line " + line_of(t, i) + ")";
+    i += len;
+  }
+  return "";
+}
+
+// A hint for parse errors caused by tab indentation (YAML forbids it).
+std::string tab_hint(const std::string& text, int error_line0) {
+  size_t line = 0;
+  bool at_start = true;
+  for (size_t i = 0; i < text.size() && static_cast<int>(line) <= error_line0; ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+      at_start = true;
+    } else if (at_start && c == '\t') {
+      return " (line " + std::to_string(line + 1) + " is indented with a tab; YAML indentation must use spaces)";
+    } else if (c != ' ') {
+      at_start = false;
+    }
+  }
+  return "";
+}
+
+// A first pass over the parser's events, before any node is built: rejects
+// what yaml-cpp would accept silently or pay dearly for (duplicate keys,
+// several documents, alias cycles and bombs, deep nesting, huge documents).
+class PreCheck final : public YAML::EventHandler {
+ public:
+  PreCheck(std::string file, std::string base) : file_(std::move(file)), base_(std::move(base)) {}
+
+  void OnDocumentStart(const YAML::Mark& m) override {
+    if (++documents_ > 1) {
+      fail("(file)", "holds more than one YAML document (the second starts at line " + std::to_string(m.line + 1) +
+                         "); a scenario is a single document");
+    }
+  }
+  void OnDocumentEnd() override {}
+
+  void OnNull(const YAML::Mark& m, YAML::anchor_t anchor) override { leaf(m, anchor, nullptr); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, const std::string& value) override {
+    leaf(m, anchor, &value);
+  }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t anchor) override {
+    const auto it = anchors_.find(anchor);
+    if (it == anchors_.end()) fail(child_path(), "alias to an unknown anchor");  // yaml-cpp throws first
+    const Anchor& a = it->second;
+    const std::string where = enter(m, a.is_scalar ? &a.scalar : nullptr);
+    if (a.open) fail(where, "alias refers to a node that contains it (a recursive alias)");
+    add(a.size, where, true);
+  }
+
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    begin(m, anchor, false);
+  }
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    begin(m, anchor, true);
+  }
+  void OnSequenceEnd() override { end(); }
+  void OnMapEnd() override { end(); }
+
+ private:
+  struct Frame {
+    bool map = false;
+    size_t children = 0;
+    std::string path;
+    std::string key;  // current key (maps)
+    std::unordered_map<std::string, int> key_lines;
+    size_t size = 1;  // nodes, aliases expanded
+    YAML::anchor_t anchor = 0;
+  };
+  struct Anchor {
+    size_t size = 1;
+    bool open = false;  // its collection is still being read
+    bool is_scalar = false;
+    std::string scalar;
+  };
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw LoadError(file_ + ": " + (key.empty() ? std::string("(top level)") : key) + ": " + what);
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  std::string child_path() const {
+    if (frames_.empty()) return base_;
+    const Frame& f = frames_.back();
+    return f.map ? join(f.path, f.key) : f.path + "[" + std::to_string(f.children) + "]";
+  }
+
+  // A node starts in the current collection: its key path, and for keys
+  // (`scalar` is the key text, if a scalar) the duplicate check.
+  std::string enter(const YAML::Mark& m, const std::string* scalar) {
+    if (frames_.empty()) return base_;
+    Frame& f = frames_.back();
+    const size_t i = f.children++;
+    if (!f.map) return f.path + "[" + std::to_string(i) + "]";
+    if (i % 2 == 0) {
+      f.key = scalar ? shown(*scalar, 60) : std::string("(complex key)");
+      if (scalar) {
+        const auto [it, inserted] = f.key_lines.emplace(*scalar, m.line + 1);
+        if (!inserted) {
+          fail(join(f.path, f.key), "duplicate key (first at line " + std::to_string(it->second) +
+                                        ", again at line " + std::to_string(m.line + 1) + ")");
+        }
+      }
+    }
+    return join(f.path, f.key);
+  }
+
+  // Counts n nodes; `to_parent` is false for a collection's own node, which
+  // reaches its parent with the collection's size at its end.
+  void add(size_t n, const std::string& where, bool alias, bool to_parent = true) {
+    total_ += n;
+    if (total_ > limits::kMaxNodes) {
+      fail(where, alias ? "aliases expand the document to more than " + std::to_string(limits::kMaxNodes) +
+                              " nodes (an alias bomb?)"
+                        : "the document has more than " + std::to_string(limits::kMaxNodes) +
+                              " nodes; not a scenario");
+    }
+    if (to_parent && !frames_.empty()) frames_.back().size += n;
+  }
+
+  void leaf(const YAML::Mark& m, YAML::anchor_t anchor, const std::string* scalar) {
+    const std::string where = enter(m, scalar);
+    add(1, where, false);
+    if (anchor != YAML::NullAnchor) {
+      Anchor& a = anchors_[anchor];
+      a = Anchor{};
+      a.is_scalar = scalar != nullptr;
+      if (scalar) a.scalar = *scalar;
+    }
+  }
+
+  void begin(const YAML::Mark& m, YAML::anchor_t anchor, bool map) {
+    std::string where = enter(m, nullptr);
+    if (static_cast<int>(frames_.size()) >= limits::kMaxDepth) {
+      // The whole path would be dozens of "[0]"s: name the top-level key.
+      const Frame& root = frames_[0];
+      const std::string top = root.map ? join(root.path, root.key) : root.path.empty() ? "(file)" : root.path;
+      fail(top, "nested more than " + std::to_string(limits::kMaxDepth) + " levels deep (line " +
+                    std::to_string(m.line + 1) + ")");
+    }
+    add(1, where, false, false);
+    Frame f;
+    f.map = map;
+    f.path = std::move(where);
+    f.anchor = anchor;
+    frames_.push_back(std::move(f));
+    if (anchor != YAML::NullAnchor) {
+      Anchor& a = anchors_[anchor];
+      a = Anchor{};
+      a.open = true;
+    }
+  }
+
+  void end() {
+    if (frames_.empty()) return;
+    Frame f = std::move(frames_.back());
+    frames_.pop_back();
+    if (f.anchor != YAML::NullAnchor) {
+      Anchor& a = anchors_[f.anchor];
+      a.open = false;
+      a.size = f.size;
+    }
+    if (!frames_.empty()) frames_.back().size += f.size;
+  }
+
+  std::string file_;
+  std::string base_;
+  int documents_ = 0;
+  size_t total_ = 0;
+  std::vector<Frame> frames_;
+  std::unordered_map<YAML::anchor_t, Anchor> anchors_;
+};
+
+// Parses one YAML document after the checks above. `where` prefixes parse
+// errors ("<file>: (file)" or "<file>: --set key"), `base` is the key path
+// of the document's root ("" for a file).
+YAML::Node parse_checked(const std::string& text, const std::string& file, const std::string& base,
+                         const std::string& where, const std::string& not_valid) {
+  if (const std::string e = check_encoding(text); !e.empty()) throw LoadError(where + ": " + e);
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    PreCheck check(file, base);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    std::string msg = where + ": " + not_valid + ": " + shown(e.msg, 200);
+    if (!e.mark.is_null()) msg += " at line " + std::to_string(e.mark.line + 1) + tab_hint(text, e.mark.line);
+    throw LoadError(msg);
+  }
 }
 
 // A YAML mapping being read under a key path, with the checks every value
@@ -61,7 +351,7 @@ class Section {
     throw LoadError(file_ + ": " + (key.empty() ? std::string("(top level)") : key) + ": " + what);
   }
 
-  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  std::string key(const std::string& k) const { return path_.empty() ? shown(k, 60) : path_ + "." + shown(k, 60); }
 
   bool has(const std::string& k) {
     known_.insert(k);
@@ -96,7 +386,7 @@ class Section {
     if (std::find(options.begin(), options.end(), v) == options.end()) {
       std::string all;
       for (const auto& o : options) all += (all.empty() ? "" : " | ") + o;
-      fail(key(k), "expected one of " + all + ", got '" + v + "'");
+      fail(key(k), "expected one of " + all + ", got '" + shown(v) + "'");
     }
     return v;
   }
@@ -122,7 +412,7 @@ class Section {
     if (!has(k)) return def;
     const YAML::Node n = node_[k];
     const double v = check_number(key(k), n, static_cast<double>(lo), static_cast<double>(hi), false);
-    if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + n.Scalar());
+    if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + shown(n.Scalar()));
     return static_cast<std::int64_t>(v);
   }
 
@@ -139,12 +429,12 @@ class Section {
     if (!n.IsScalar()) fail(where, "expected a number" + got(n));
     double v = 0.0;
     const std::string& s = n.Scalar();
-    if (!YAML::convert<double>::decode(n, v)) fail(where, "expected a number, got '" + s + "'");
-    if (!std::isfinite(v)) fail(where, "must be a finite number, got " + s);
+    if (!YAML::convert<double>::decode(n, v)) fail(where, "expected a number, got '" + shown(s) + "'");
+    if (!std::isfinite(v)) fail(where, "must be a finite number, got " + shown(s));
     if (lo_open ? !(v > lo) : !(v >= lo)) {
-      fail(where, "must be " + std::string(lo_open ? "> " : ">= ") + fmt(lo) + ", got " + s);
+      fail(where, "must be " + std::string(lo_open ? "> " : ">= ") + fmt(lo) + ", got " + shown(s));
     }
-    if (!(v <= hi)) fail(where, "must be <= " + fmt(hi) + ", got " + s);
+    if (!(v <= hi)) fail(where, "must be <= " + fmt(hi) + ", got " + shown(s));
     return v;
   }
 
@@ -164,15 +454,19 @@ class Section {
       if (known_.count(k)) continue;
       std::string best;
       size_t best_d = 1000;
+      const size_t allowed = std::max<size_t>(2, k.size() / 3);
       for (const auto& cand : known_) {
+        const size_t len_gap = k.size() > cand.size() ? k.size() - cand.size() : cand.size() - k.size();
+        if (len_gap > allowed) continue;  // the distance is at least the length difference
         const size_t d = edit_distance(k, cand);
         if (d < best_d) {
           best_d = d;
           best = cand;
         }
       }
+      if (k == "<<") fail(key(k), "YAML merge keys ('<<') are not supported; write the keys out");
       std::string msg = "unknown key";
-      if (!best.empty() && best_d <= std::max<size_t>(2, k.size() / 3)) msg += " (did you mean '" + best + "'?)";
+      if (!best.empty() && best_d <= allowed) msg += " (did you mean '" + best + "'?)";
       fail(key(k), msg);
     }
   }
@@ -182,7 +476,7 @@ class Section {
       case YAML::NodeType::Sequence: return ", got a list";
       case YAML::NodeType::Map: return ", got a mapping";
       case YAML::NodeType::Null: return ", got nothing";
-      case YAML::NodeType::Scalar: return ", got '" + n.Scalar() + "'";
+      case YAML::NodeType::Scalar: return ", got '" + shown(n.Scalar()) + "'";
       default: return "";
     }
   }
@@ -207,11 +501,33 @@ Eigen::Isometry3d pose_from(const Vec3& xyz, const Vec3& rpy) {
 }
 
 std::string resolve(const std::string& dir, const std::string& p) {
+  // Absolute, so scenario.resolved.yaml (written into the run directory)
+  // still finds the files.
   const fs::path fp(p);
-  return (fp.is_absolute() ? fp : fs::path(dir) / fp).lexically_normal().string();
+  std::error_code ec;
+  const fs::path joined = fp.is_absolute() ? fp : fs::path(dir) / fp;
+  const fs::path abs = fs::absolute(joined, ec);
+  return (ec ? joined : abs).lexically_normal().string();
 }
 
-ObstacleSpec read_obstacle(Section& item, const std::string& dir) {
+// A path named by the scenario must be a regular file (not a directory, a
+// device such as /dev/zero or a FIFO, which would hang or exhaust memory).
+// Returns "" or the problem; a missing file is left to the loader that
+// reports it in its own words.
+std::string file_kind_problem(const std::string& p, const std::string& expected) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (ec || !fs::exists(st)) return "";
+  if (fs::is_directory(st)) return "is a directory, expected " + expected + ": " + p;
+  if (!fs::is_regular_file(st)) return "not a regular file, expected " + expected + ": " + p;
+  return "";
+}
+
+// Meshes already loaded by this load_scenario call (path, scale): a world
+// that lists one mesh many times (or aliases it) reads it once.
+using MeshCache = std::map<std::pair<std::string, double>, TriangleMesh>;
+
+ObstacleSpec read_obstacle(Section& item, const std::string& dir, MeshCache* meshes) {
   static const std::vector<std::string> kinds = {"box", "cylinder", "sphere", "mesh"};
   std::vector<std::string> present;
   for (const auto& k : kinds) {
@@ -243,8 +559,15 @@ ObstacleSpec read_obstacle(Section& item, const std::string& dir) {
     o.file_as_written = s.str("file", "", true);
     o.scale = s.number("scale", 1.0, 0.0, 1e4, true);
     o.shape.source = resolve(dir, o.file_as_written);
-    if (Status st = sim::load_mesh(o.shape.source, o.scale, &o.shape.mesh); !st.ok()) {
-      s.fail(s.key("file"), st.message);
+    const auto cache_key = std::make_pair(o.shape.source, o.scale);
+    if (const auto it = meshes->find(cache_key); it != meshes->end()) {
+      o.shape.mesh = it->second;
+    } else {
+      if (const std::string e = file_kind_problem(o.shape.source, "a mesh file"); !e.empty()) s.fail(s.key("file"), e);
+      if (Status st = sim::load_mesh(o.shape.source, o.scale, &o.shape.mesh); !st.ok()) {
+        s.fail(s.key("file"), st.message);
+      }
+      meshes->emplace(cache_key, o.shape.mesh);
     }
   }
   s.finish();
@@ -269,12 +592,7 @@ void apply_override(const std::string& file, YAML::Node root, const Override& ov
   if (parts.empty() || std::any_of(parts.begin(), parts.end(), [](const auto& p) { return p.empty(); })) {
     throw LoadError(file + ": --set " + ov.key + ": malformed key path");
   }
-  YAML::Node value;
-  try {
-    value = YAML::Load(ov.value);
-  } catch (const YAML::Exception& e) {
-    throw LoadError(file + ": --set " + ov.key + ": value is not valid YAML: " + e.msg);
-  }
+  const YAML::Node value = parse_checked(ov.value, file, ov.key, file + ": --set " + ov.key, "value is not valid YAML");
   // Walk with fresh handles (yaml-cpp node assignment rebinds, so a copy per
   // level keeps the tree intact).
   std::vector<YAML::Node> chain{root};
@@ -289,31 +607,126 @@ void apply_override(const std::string& file, YAML::Node root, const Override& ov
     }
     chain.push_back(next);
   }
-  chain.back()[parts.back()] = value;
+  // Replace the entry rather than assign through it: assignment would
+  // rebind a node that an alias may share with another key.
+  YAML::Node parent = chain.back();
+  if (parent[parts.back()]) parent.remove(parts.back());
+  parent[parts.back()] = value;
 }
 
-void load_impl(const std::string& path, const std::vector<Override>& overrides, Scenario* out) {
+const std::string kTooLarge = "larger than " + std::to_string(limits::kMaxFileBytes >> 20) + " MiB, not a scenario";
+
+std::string read_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw LoadError(path + ": (file): not found");
+  if (fs::is_directory(path, ec)) throw LoadError(path + ": (file): is a directory, expected a YAML file");
+  if (!fs::is_regular_file(path, ec)) throw LoadError(path + ": (file): not a regular file, expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw LoadError(path + ": (file): cannot be read");
+  // Never read more than the limit plus one byte, whatever the file claims.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  std::string text(ec ? limits::kMaxFileBytes + 1 : std::min<std::uintmax_t>(size + 1, limits::kMaxFileBytes + 1), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw LoadError(path + ": (file): cannot be read");
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > limits::kMaxFileBytes) throw LoadError(path + ": (file): " + kTooLarge);
+  return text;
+}
+
+// Start and waypoints against the obstacles: exact distances (sim/clearance)
+// with a bounding-box shortcut for meshes and a cap on the work.
+class ClearanceCheck {
+ public:
+  ClearanceCheck(const std::string& path, const WorldGeometry& world, double body_radius_m)
+      : path_(path), world_(world), body_radius_m_(body_radius_m) {
+    for (const auto& o : world.obstacles) {
+      Bound b;
+      if (o.kind == Shape::Kind::kMesh && !o.mesh.vertices_m.empty()) {
+        Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        for (const auto& v : o.mesh.vertices_m) {
+          lo = lo.cwiseMin(v.cast<double>());
+          hi = hi.cwiseMax(v.cast<double>());
+        }
+        // World box of the rotated local box.
+        const Vec3 c = o.X_WS * (0.5 * (lo + hi));
+        const Vec3 h = o.X_WS.linear().cwiseAbs() * (0.5 * (hi - lo));
+        b.lo = c - h;
+        b.hi = c + h;
+        b.mesh = true;
+        b.cost = static_cast<double>(o.mesh.triangles.size());
+      }
+      bounds_.push_back(b);
+    }
+  }
+
+  // Like sim::distance_to_obstacles_m, except that meshes whose bounding box
+  // is at least the vehicle radius away are skipped: they can be neither the
+  // nearest obstacle of a violation nor contain the point.
+  double nearest(const Vec3& p, int* index) {
+    double best = std::numeric_limits<double>::infinity();
+    int best_i = -1;
+    for (size_t i = 0; i < world_.obstacles.size(); ++i) {
+      const Bound& b = bounds_[i];
+      if (b.mesh && (p - p.cwiseMax(b.lo).cwiseMin(b.hi)).norm() >= body_radius_m_) {
+        spend(1.0);
+        continue;
+      }
+      spend(b.cost);
+      const double d = sim::distance_to_shape_m(world_.obstacles[i], p);
+      if (d < best) {
+        best = d;
+        best_i = static_cast<int>(i);
+      }
+    }
+    *index = best_i;
+    return best;
+  }
+
+ private:
+  struct Bound {
+    Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();
+    bool mesh = false;
+    double cost = 1.0;
+  };
+
+  void spend(double cost) {
+    work_ += cost;
+    if (work_ > limits::kMaxClearanceTests) {
+      throw LoadError(path_ + ": world.obstacles: too much geometry to check the start and waypoints against (more than " +
+                      fmt(limits::kMaxClearanceTests) + " point-primitive tests); use fewer waypoints, obstacles or triangles");
+    }
+  }
+
+  const std::string& path_;
+  const WorldGeometry& world_;
+  double body_radius_m_;
+  std::vector<Bound> bounds_;
+  double work_ = 0.0;
+};
+
+// urdfdom reports parse errors on stderr through console_bridge; the loader
+// reports them itself, in one line, so the library is muted meanwhile.
+Status load_vehicle_quietly(const std::string& urdf, sim::VehicleModel* vehicle) {
+#ifdef APFSIM_HAVE_CONSOLE_BRIDGE
+  const console_bridge::LogLevel level = console_bridge::getLogLevel();
+  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+  Status s = sim::load_vehicle_model(urdf, vehicle);
+  console_bridge::setLogLevel(level);
+  return s;
+#else
+  return sim::load_vehicle_model(urdf, vehicle);
+#endif
+}
+
+void load_impl(const std::string& text, const std::string& path, const std::vector<Override>& overrides,
+               Scenario* out) {
   *out = Scenario{};
   out->path = path;
   out->dir = fs::path(path).parent_path().string();
   if (out->dir.empty()) out->dir = ".";
+  if (text.size() > limits::kMaxFileBytes) throw LoadError(path + ": (file): " + kTooLarge);
 
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw LoadError(path + ": (file): not found");
-  if (fs::is_directory(path, ec)) throw LoadError(path + ": (file): is a directory, expected a YAML file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path + ": (file): cannot be read");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
-  if (text.size() > (8u << 20)) throw LoadError(path + ": (file): larger than 8 MiB, not a scenario");
-
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw LoadError(path + ": (file): not valid YAML: " + e.msg + " at line " + std::to_string(e.mark.line + 1));
-  }
+  YAML::Node root = parse_checked(text, path, "", path + ": (file)", "not valid YAML");
   if (!root || root.IsNull()) throw LoadError(path + ": (file): empty, expected a scenario mapping");
   if (!root.IsMap()) {
     throw LoadError(path + ": (top level): expected a mapping of scenario sections" + Section::got(root));
@@ -326,6 +739,15 @@ void load_impl(const std::string& path, const std::vector<Override>& overrides, 
       out->name == "..") {
     top.fail("name", "must be a non-empty name without path separators");
   }
+  // The name becomes a run directory name (runs/<name>-<method>).
+  if (out->name.size() > limits::kMaxNameBytes) {
+    top.fail("name", "must be at most " + std::to_string(limits::kMaxNameBytes) + " bytes long, got " +
+                         std::to_string(out->name.size()));
+  }
+  if (std::any_of(out->name.begin(), out->name.end(),
+                  [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
+    top.fail("name", "must not contain control characters, got '" + shown(out->name) + "'");
+  }
   out->description = top.str("description", "");
   out->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0, (std::int64_t{1} << 53)));
   if (top.has("time_limit")) out->time_limit_s = top.number("time_limit", 0.0, 0.0, 1e6, true);
@@ -335,6 +757,7 @@ void load_impl(const std::string& path, const std::vector<Override>& overrides, 
     if (u.has("urdf")) {
       out->uav.urdf_as_written = u.str("urdf", "");
       out->uav.urdf = resolve(out->dir, out->uav.urdf_as_written);
+      if (const std::string e = file_kind_problem(out->uav.urdf, "a URDF file"); !e.empty()) u.fail(u.key("urdf"), e);
     } else {
       out->uav.urdf = sim::default_urdf_path();
     }
@@ -367,9 +790,16 @@ void load_impl(const std::string& path, const std::vector<Override>& overrides, 
       const std::string key = w.key("obstacles");
       if (!obs.IsSequence()) w.fail(key, "expected a list of obstacles" + Section::got(obs));
       if (obs.size() > 100000) w.fail(key, "more than 100000 obstacles");
+      MeshCache meshes;
+      size_t triangles = 0;
       for (size_t i = 0; i < obs.size(); ++i) {
         Section item(path, key + "[" + std::to_string(i) + "]", obs[i]);
-        out->obstacles.push_back(read_obstacle(item, out->dir));
+        out->obstacles.push_back(read_obstacle(item, out->dir, &meshes));
+        triangles += out->obstacles.back().shape.mesh.triangles.size();
+        if (triangles > limits::kMaxWorldTriangles) {
+          w.fail(key + "[" + std::to_string(i) + "]", "the world's meshes have more than " +
+                                                         std::to_string(limits::kMaxWorldTriangles) + " triangles in all");
+        }
       }
     }
     w.finish();
@@ -400,6 +830,8 @@ void load_impl(const std::string& path, const std::vector<Override>& overrides, 
     o.f_threshold = a.number("f_threshold", o.f_threshold, 0.0, 1e9, true);
     o.obstacle_point = a.choice("obstacle_point", o.obstacle_point, {"nearest", "centroid"});
     o.d_min_m = a.number("d_min", o.d_min_m, 0.0, 10.0, true);
+    o.velocity_gain = a.number("velocity_gain", o.velocity_gain, 0.0, 1e6, true);
+    o.min_altitude_m = a.number("min_altitude", o.min_altitude_m, 0.0, 1e4);
     o.k_att = a.number("k_att", o.k_att, 0.0, 1e6);
     o.att_max_mps = a.number("att_max", o.att_max_mps, 0.0, 100.0, true);
     a.finish();
@@ -454,14 +886,15 @@ void load_impl(const std::string& path, const std::vector<Override>& overrides, 
 
   // Cross checks against the geometry.
   sim::VehicleModel vehicle;
-  if (Status s = sim::load_vehicle_model(out->uav.urdf, &vehicle); !s.ok()) {
+  if (Status s = load_vehicle_quietly(out->uav.urdf, &vehicle); !s.ok()) {
     throw LoadError(path + ": uav.urdf: " + s.message);
   }
   const double body_radius = vehicle.params.half_extents_m.head<2>().norm();
   const WorldGeometry world = out->world();
+  ClearanceCheck clearance(path, world, body_radius);
   auto check_point = [&](const std::string& key, const Vec3& p) {
     int idx = -1;
-    const double d = sim::distance_to_obstacles_m(world, p, &idx);
+    const double d = clearance.nearest(p, &idx);
     if (d < 0.0) {
       throw LoadError(path + ": " + key + ": point [" + fmt(p.x()) + ", " + fmt(p.y()) + ", " + fmt(p.z()) +
                       "] is inside obstacle world.obstacles[" + std::to_string(idx) + "] (" +
@@ -506,17 +939,56 @@ bool parse_override(const std::string& text, Override* out, std::string* error) 
   return true;
 }
 
-Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out) {
+namespace {
+
+// The message as printed: one line, bounded.
+Status one_line_error(const std::string& message) {
+  std::string m;
+  for (const char c : message) {
+    if (c == '\n') {
+      m += "\\n";
+    } else if (c == '\r') {
+      m += "\\r";
+    } else if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+      m += ' ';
+    } else {
+      m += c;
+    }
+  }
+  if (m.size() > 4000) m = m.substr(0, 4000) + "...";
+  return Status::Error(Status::Code::kInvalidInput, m);
+}
+
+template <class F>
+Status guarded(const std::string& path, F&& load) {
   try {
-    load_impl(path, overrides, out);
+    load();
   } catch (const LoadError& e) {
-    return Status::Error(Status::Code::kInvalidInput, e.what());
+    return one_line_error(e.what());
   } catch (const YAML::Exception& e) {
-    return Status::Error(Status::Code::kInvalidInput, path + ": (file): " + e.msg);
+    return one_line_error(path + ": (file): " + e.msg);
+  } catch (const std::bad_alloc&) {
+    return one_line_error(path + ": (file): out of memory while loading");
   } catch (const std::exception& e) {
-    return Status::Error(Status::Code::kInvalidInput, path + ": (file): " + e.what());
+    return one_line_error(path + ": (file): " + e.what());
+  } catch (...) {
+    return one_line_error(path + ": (file): unexpected error while loading");
   }
   return Status::Ok();
+}
+
+}  // namespace
+
+Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out) {
+  return guarded(path, [&] {
+    *out = Scenario{};
+    load_impl(read_scenario_file(path), path, overrides, out);
+  });
+}
+
+Status load_scenario_from_string(const std::string& text, const std::string& virtual_path,
+                                 const std::vector<Override>& overrides, Scenario* out) {
+  return guarded(virtual_path, [&] { load_impl(text, virtual_path, overrides, out); });
 }
 
 std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_time_limit_s) {
@@ -595,6 +1067,8 @@ std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_t
   e << YAML::Key << "f_threshold" << YAML::Value << a.f_threshold;
   e << YAML::Key << "obstacle_point" << YAML::Value << a.obstacle_point;
   e << YAML::Key << "d_min" << YAML::Value << a.d_min_m;
+  e << YAML::Key << "velocity_gain" << YAML::Value << a.velocity_gain;
+  e << YAML::Key << "min_altitude" << YAML::Value << a.min_altitude_m;
   e << YAML::Key << "k_att" << YAML::Value << a.k_att;
   e << YAML::Key << "att_max" << YAML::Value << a.att_max_mps;
   e << YAML::EndMap;

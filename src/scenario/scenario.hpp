@@ -6,6 +6,8 @@
 #include "core/geometry.hpp"
 #include "core/types.hpp"
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,6 +53,8 @@ struct ApfSpec {
   double f_threshold = 0.2;
   std::string obstacle_point = "nearest";  // nearest | centroid
   double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
+  double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, per-axis saturated at v_max (1: the paper's mapping)
+  double min_altitude_m = 1.0;  // the APF never commands a descent below this height (the ground is not a cluster)
   double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
   double att_max_mps = 2.0;  // khatib method only: attractive force saturation
 };
@@ -111,8 +115,39 @@ struct Override {
 bool parse_override(const std::string& text, Override* out, std::string* error);
 
 // Loads and validates. On failure the Status message is one line:
-// "<file>: <key.path>: <problem>".
+// "<file>: <key.path>: <problem>" (file-level problems use "(file)" as the
+// key path). Never throws.
+//
+// Input limits, checked before any value is read (see limits below):
+//  - the file must be a regular file of at most kMaxFileBytes, UTF-8 text
+//    (a UTF-8 byte order mark is fine; UTF-16/32, NUL bytes and control
+//    characters other than tab/CR/LF are rejected);
+//  - exactly one YAML document;
+//  - collections nested at most kMaxDepth deep;
+//  - no duplicate keys in a mapping (yaml-cpp would silently keep the first);
+//  - anchors and aliases are allowed (e.g. `a_max: *limits`), but an alias
+//    may not point into the node that contains it (a cycle), and the
+//    document with every alias expanded may not exceed kMaxNodes nodes
+//    (this stops "billion laughs" alias bombs in microseconds);
+//  - start and waypoint clearance checks are capped at kMaxClearanceTests
+//    point-primitive tests (mesh triangles count one each), and the meshes
+//    of the world at kMaxWorldTriangles triangles.
 Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out);
+
+// The same for text already in memory (tests, fuzzing, stdin). `virtual_path`
+// stands for the file: messages start with it and relative mesh and URDF
+// paths resolve against its directory; it is never opened.
+Status load_scenario_from_string(const std::string& text, const std::string& virtual_path,
+                                 const std::vector<Override>& overrides, Scenario* out);
+
+namespace limits {
+constexpr std::size_t kMaxFileBytes = 2u << 20;     // 2 MiB
+constexpr int kMaxDepth = 64;                       // nested lists / mappings
+constexpr std::size_t kMaxNodes = 250000;           // after alias expansion
+constexpr double kMaxClearanceTests = 5e6;
+constexpr std::size_t kMaxWorldTriangles = 5000000;
+constexpr std::size_t kMaxNameBytes = 128;          // scenario name (a run directory name)
+}  // namespace limits
 
 // The scenario with every default filled in, as YAML that load_scenario
 // accepts and that reproduces the run exactly.

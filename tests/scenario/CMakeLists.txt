@@ -3,3 +3,11 @@ target_link_libraries(scenario_tests PRIVATE apfsim_scenario apfsim_sim GTest::g
 target_compile_definitions(scenario_tests PRIVATE APFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(scenario_tests PRIVATE ${APFSIM_WARNINGS})
 gtest_discover_tests(scenario_tests)
+
+# The malformed-input corpus in tests/bad_inputs (one test per file).
+get_filename_component(APFSIM_BAD_INPUTS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../bad_inputs ABSOLUTE)
+add_executable(bad_input_tests test_bad_inputs.cpp)
+target_link_libraries(bad_input_tests PRIVATE apfsim_scenario GTest::gtest_main)
+target_compile_definitions(bad_input_tests PRIVATE APFSIM_BAD_INPUTS_DIR="${APFSIM_BAD_INPUTS_DIR}")
+target_compile_options(bad_input_tests PRIVATE ${APFSIM_WARNINGS})
+gtest_discover_tests(bad_input_tests)

@@ -1,0 +1,13 @@
+# Integration tests: the closed loop as the apfsim executable runs it.
+add_executable(app_tests test_flight.cpp test_paper_scenarios.cpp test_cli.cpp)
+target_link_libraries(app_tests PRIVATE apfsim_app GTest::gtest_main)
+target_compile_definitions(app_tests PRIVATE
+  APFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  APFSIM_EXE="$<TARGET_FILE:apfsim>")
+target_compile_options(app_tests PRIVATE ${APFSIM_WARNINGS})
+add_dependencies(app_tests apfsim)
+gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+add_executable(bench_flight bench_flight.cpp)
+target_link_libraries(bench_flight PRIVATE apfsim_app benchmark::benchmark)
+target_compile_definitions(bench_flight PRIVATE APFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

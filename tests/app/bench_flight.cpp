@@ -1,0 +1,53 @@
+// Whole-loop speed: simulated seconds per wall second (the `rtf` counter).
+//  BM_FlightNoLidar: a 30 s obstacle-free flight, 1 kHz physics, MPC + PID,
+//                    no LiDAR (target: 200x real time).
+//  BM_PaperScenario: a paper scenario with the full VLP-16 at 10 Hz,
+//                    clustering and APF (target: 25x real time).
+#include "app/flight.hpp"
+#include "scenario/scenario.hpp"
+
+#include <benchmark/benchmark.h>
+
+using namespace apfsim;
+
+namespace {
+
+scenario::Scenario load(const std::string& rel, const std::vector<scenario::Override>& ov) {
+  scenario::Scenario s;
+  if (!scenario::load_scenario(std::string(APFSIM_SOURCE_DIR) + "/" + rel, ov, &s).ok()) std::abort();
+  return s;
+}
+
+void fly(benchmark::State& state, const scenario::Scenario& s) {
+  double sim_s = 0;
+  for (auto _ : state) {
+    app::RunOptions o;
+    app::RunResult r;
+    if (!app::run_flight(s, o, &r).ok()) std::abort();
+    sim_s += r.summary.sim_time_s;
+    benchmark::DoNotOptimize(r.summary.path_length_m);
+  }
+  state.counters["rtf"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+  state.counters["sim_s"] = sim_s / state.iterations();
+}
+
+}  // namespace
+
+static void BM_FlightNoLidar(benchmark::State& state) {
+  // 50 m straight at 2 m/s: ~27 s planned; fly for exactly 30 s.
+  const auto s = load("tests/app/scenarios/free_3d.yaml",
+                      {{"sensor.enabled", "false"}, {"mission.waypoints", "[[50, 0, 2]]"}, {"time_limit", "30"},
+                       {"mission.goal_tolerance", "0.01"}});
+  fly(state, s);
+}
+BENCHMARK(BM_FlightNoLidar)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_PaperScenario(benchmark::State& state, const char* file) { fly(state, load(file, {})); }
+BENCHMARK_CAPTURE(BM_PaperScenario, s1_wall, "scenarios/s1_wall.yaml")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperScenario, s2_small_obstacles, "scenarios/s2_small_obstacles.yaml")
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperScenario, s3_cylinders, "scenarios/s3_cylinders.yaml")
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_PaperScenario, s4_maze, "scenarios/s4_maze.yaml")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();

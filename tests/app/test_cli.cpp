@@ -1,0 +1,138 @@
+// The apfsim executable: exit codes, outputs and their formats.
+#include "render/image.hpp"
+#include "test_util.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace apfsim;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string err;
+  std::string out;
+};
+
+Result run(const std::string& args) {
+  const fs::path tmp = fs::temp_directory_path() / "apfsim_cli_test";
+  fs::create_directories(tmp);
+  const std::string out = (tmp / "stdout.txt").string(), err = (tmp / "stderr.txt").string();
+  const std::string cmd = std::string(APFSIM_EXE) + " " + args + " >" + out + " 2>" + err;
+  const int rc = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  std::ifstream e(err), o(out);
+  std::stringstream se, so;
+  se << e.rdbuf();
+  so << o.rdbuf();
+  r.err = se.str();
+  r.out = so.str();
+  return r;
+}
+
+std::string fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "apfsim_cli_test" / name;
+  fs::remove_all(d);
+  return d.string();
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelp) {
+  EXPECT_EQ(run("--version").code, 0);
+  const auto h = run("run --help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("--method M"), std::string::npos);
+  EXPECT_NE(h.out.find("(default: modified)"), std::string::npos);
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLineAndNoRunDirectory) {
+  const std::string dir = fresh_dir("bad");
+  const std::string bad = (fs::temp_directory_path() / "apfsim_cli_test" / "bad.yaml").string();
+  std::ofstream(bad) << "name: bad\nuav: {start: [0, 0, 2], v_max: [2, 2], a_max: [1, 1, 1]}\nmission: {waypoints: [[5, 0, 2]]}\n";
+  const auto r = run("run " + bad + " --out " + dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, bad + ": uav.v_max: expected 3 numbers, got 2\n");
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run("run " + bad + " --bogus").code, 2);
+  const auto m = run("run " + test::source_path("scenarios/s1_wall.yaml") + " --method sideways --out " + dir);
+  EXPECT_EQ(m.code, 2);
+  EXPECT_NE(m.err.find("--method sideways"), std::string::npos);
+  EXPECT_EQ(run("run " + test::source_path("scenarios/s1_wall.yaml") + " --image-size 10x10 --out " + dir).code, 2);
+  EXPECT_EQ(run("run " + test::source_path("scenarios/s1_wall.yaml") + " --set apf.k_rr --out " + dir).code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+TEST(Cli, RunWritesSummaryLogResolvedScenarioAndImages) {
+  const std::string dir = fresh_dir("run");
+  const auto r = run("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +
+                     " --image-size 320x240 --set mission.goal_tolerance=0.3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string summary = slurp(dir + "/summary.json");
+  for (const char* key : {"scenario", "method", "seed", "status", "reached_goal", "collided", "oscillation",
+                          "time_to_goal_s", "planned_duration_s", "sim_time_s", "path_length_m", "planned_length_m",
+                          "min_clearance_m", "max_deviation_m", "final_distance_m", "apf_active_s", "apf_activations",
+                          "returned_to_trajectory", "wall_time_s", "real_time_factor"}) {
+    EXPECT_NE(summary.find(std::string("\"") + key + "\": "), std::string::npos) << key;
+  }
+  EXPECT_NE(summary.find("\"status\": \"reached_goal\""), std::string::npos);
+  EXPECT_NE(summary.find("\"min_clearance_m\": null"), std::string::npos);
+  const std::string log = slurp(dir + "/log.csv");
+  EXPECT_EQ(log.rfind("t_s,x_m,y_m,z_m,vx_mps", 0), 0u);
+  EXPECT_NE(log.find("f_t_norm,apf_active,clusters"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/scenario.resolved.yaml").find("goal_tolerance: 0.3"), std::string::npos);
+  for (const char* png : {"scene.png", "xy.png", "forces.png"}) {
+    render::Image img;
+    ASSERT_TRUE(render::read_png(dir + "/" + png, &img).ok()) << png;
+    EXPECT_EQ(img.width, 320);
+    EXPECT_EQ(img.height, 240);
+  }
+  // Redrawn from the logged data alone, at another size.
+  fs::remove(dir + "/xy.png");
+  ASSERT_EQ(run("render " + dir + " --image-size 400x300").code, 0);
+  render::Image img;
+  ASSERT_TRUE(render::read_png(dir + "/xy.png", &img).ok());
+  EXPECT_EQ(img.width, 400);
+  // The resolved scenario reproduces the run.
+  const std::string dir2 = fresh_dir("rerun");
+  ASSERT_EQ(run("run " + dir + "/scenario.resolved.yaml --out " + dir2 + " --no-render").code, 0);
+  EXPECT_EQ(slurp(dir2 + "/log.csv"), log);
+  EXPECT_FALSE(fs::exists(dir2 + "/xy.png"));
+}
+
+TEST(Cli, PlanWritesTheTrajectoryCsv) {
+  const std::string dir = fresh_dir("plan");
+  const auto r = run("plan " + test::source_path("scenarios/s1_wall.yaml") + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("duration 22.000 s"), std::string::npos) << r.out;
+  const std::string csv = slurp(dir + "/trajectory.csv");
+  EXPECT_EQ(csv.rfind("t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2\n", 0), 0u);
+  // 22 s at 100 Hz: 2201 samples plus the header.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2202);
+}
+
+TEST(Cli, ScanWritesPcdAndClusters) {
+  const std::string dir = fresh_dir("scan");
+  const auto r = run("scan " + test::source_path("scenarios/s1_wall.yaml") + " --at 5,0,2 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string js = slurp(dir + "/clusters.json");
+  EXPECT_NE(js.find("\"rays\": 28800"), std::string::npos);
+  EXPECT_NE(js.find("\"centroid\": ["), std::string::npos);
+  const std::string pcd = slurp(dir + "/cloud.pcd");
+  EXPECT_EQ(pcd.rfind("# .PCD v0.7", 0), 0u);
+  EXPECT_NE(pcd.find("FIELDS x y z"), std::string::npos);
+  EXPECT_EQ(run("scan " + test::source_path("scenarios/s1_wall.yaml") + " --at 5,0 --out " + dir).code, 2);
+}

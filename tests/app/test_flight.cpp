@@ -1,0 +1,66 @@
+// The closed loop without obstacles: TOPP-RA -> MPC -> PID -> Bullet.
+#include "test_util.hpp"
+
+#include <cmath>
+
+using namespace apfsim;
+
+TEST(Flight, ObstacleFree3dWaypointsAreFlownToTheGoal) {
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml");
+  const auto r = test::fly(s, app::Method::kModified);
+  const auto& m = r.summary;
+  EXPECT_EQ(m.status, "reached_goal");
+  ASSERT_TRUE(m.time_to_goal_s.has_value());
+  EXPECT_LT(m.max_deviation_m, 0.5);
+  EXPECT_NEAR(*m.time_to_goal_s, m.planned_duration_s, 0.15 * m.planned_duration_s);
+  EXPECT_FALSE(m.min_clearance_m.has_value());  // no obstacles: null
+  EXPECT_EQ(m.apf_activations, 0);
+  EXPECT_FALSE(m.collided);
+  // The log is 100 Hz and every row is finite.
+  ASSERT_GT(r.log.size(), 100u);
+  EXPECT_NEAR(r.log[1].t_s - r.log[0].t_s, 0.01, 1e-12);
+  for (const auto& row : r.log) {
+    ASSERT_TRUE(row.p_W_m.allFinite() && row.sp_p_W_m.allFinite() && row.v_W_mps.allFinite());
+  }
+}
+
+TEST(Flight, SetpointRespectsTheScenarioLimits) {
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml");
+  const auto r = test::fly(s, app::Method::kModified);
+  for (const auto& row : r.log) {
+    for (int i = 0; i < 3; ++i) {
+      ASSERT_LE(std::abs(row.sp_v_W_mps[i]), s.uav.limits.v_max_mps[i] * (1 + 1e-6) + 1e-9) << row.t_s;
+      ASSERT_LE(std::abs(row.sp_a_W_mps2[i]), s.uav.limits.a_max_mps2[i] * (1 + 1e-6) + 1e-9) << row.t_s;
+    }
+  }
+}
+
+TEST(Flight, HoverAtTheGoalWhenStartEqualsGoal) {
+  // Degenerate but legal: a single waypoint at the start.
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml",
+                            {{"mission.waypoints", "[[0, 0, 2]]"}});
+  const auto r = test::fly(s, app::Method::kModified);
+  EXPECT_EQ(r.summary.status, "reached_goal");
+  EXPECT_DOUBLE_EQ(*r.summary.time_to_goal_s, 0.0);
+}
+
+TEST(Flight, SameSeedSameRunWithSensorNoise) {
+  const auto s = test::load("scenarios/s2_small_obstacles.yaml", {{"sensor.noise_std", "0.03"}, {"seed", "5"}});
+  const auto a = test::fly(s, app::Method::kModified);
+  const auto b = test::fly(s, app::Method::kModified);
+  ASSERT_EQ(a.log.size(), b.log.size());
+  for (size_t i = 0; i < a.log.size(); ++i) ASSERT_EQ(app::log_csv_row(a.log[i]), app::log_csv_row(b.log[i])) << i;
+  auto strip = [](app::RunSummary m) {
+    m.wall_time_s = 0;
+    m.real_time_factor = 0;
+    m.perception_ms_per_scan = 0;
+    return app::summary_json(m);
+  };
+  EXPECT_EQ(strip(a.summary), strip(b.summary));
+  // A different seed changes the noise, hence the log.
+  const auto s2 = test::load("scenarios/s2_small_obstacles.yaml", {{"sensor.noise_std", "0.03"}, {"seed", "6"}});
+  const auto c = test::fly(s2, app::Method::kModified);
+  bool differs = c.log.size() != a.log.size();
+  for (size_t i = 0; !differs && i < a.log.size(); ++i) differs = app::log_csv_row(a.log[i]) != app::log_csv_row(c.log[i]);
+  EXPECT_TRUE(differs);
+}

@@ -1,0 +1,42 @@
+// Paired scenario regressions (as the MRS trackers' ..._should_avoid /
+// ..._should_crash): the paper's four worlds, modified vs conventional APF.
+#include "test_util.hpp"
+
+using namespace apfsim;
+
+TEST(PaperScenarios, S1WallModifiedShouldAvoid) {
+  const auto r = test::fly(test::load("scenarios/s1_wall.yaml"), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_FALSE(r.summary.collided);
+  ASSERT_TRUE(r.summary.min_clearance_m.has_value());
+  EXPECT_GE(*r.summary.min_clearance_m, 2.0);
+  EXPECT_FALSE(r.summary.oscillation);
+  EXPECT_GT(r.summary.apf_activations, 0);
+}
+
+TEST(PaperScenarios, S1WallConventionalShouldStall) {
+  const auto r = test::fly(test::load("scenarios/s1_wall.yaml"), app::Method::kConventional);
+  EXPECT_FALSE(r.summary.reached_goal);
+  EXPECT_EQ(r.summary.status, "timeout") << r.summary.message;
+  EXPECT_TRUE(r.summary.oscillation);
+  EXPECT_FALSE(r.summary.collided);
+}
+
+TEST(PaperScenarios, S2SmallObstaclesModifiedShouldReturnToTrajectory) {
+  const auto r = test::fly(test::load("scenarios/s2_small_obstacles.yaml"), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_TRUE(r.summary.returned_to_trajectory);
+  EXPECT_GT(r.summary.apf_activations, 0);
+}
+
+TEST(PaperScenarios, S3CylindersModifiedShouldAvoid) {
+  const auto r = test::fly(test::load("scenarios/s3_cylinders.yaml"), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_FALSE(r.summary.collided);
+}
+
+TEST(PaperScenarios, S4MazeModifiedShouldAvoid) {
+  const auto r = test::fly(test::load("scenarios/s4_maze.yaml"), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_FALSE(r.summary.collided);
+}

@@ -1,0 +1,3 @@
+name: [unclosed
+uav: {start: [0, 0, 2]
+  : : ]]

@@ -1,0 +1,3 @@
+name: bad_input
+mission:
+  waypoints: [[30, 0, 2]]

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<robot name="broken">
+  <link name="base_link">
+    <inertial>
+      <mass value="1.0"/>
+  </link
+</robot>

@@ -1,0 +1,2 @@
+Just some text.
+This file has a .urdf extension but it is not XML.
