@@ -40,6 +40,9 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
 
 namespace {
 
+// Control ticks between evaluations of the distance to the planned path.
+constexpr int kDeviationEvery = 5;
+
 planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   planning::ApfParams p;
   p.k_rt = s.apf.k_rt;
@@ -79,8 +82,8 @@ class HeadingSource {
       chord_.push_back(acc);
     }
   }
-  double operator()(double t_s, const Vec3& q_W_m) const {
-    const TrajectoryPoint tp = traj_.sample(t_s);
+  double operator()(const TrajectoryPoint& tp, const Vec3& q_W_m) const {
+    const double t_s = tp.t_s;
     const Vec2 vxy = tp.v_W_mps.head<2>();
     if (vxy.norm() > 1e-3) return std::atan2(vxy.y(), vxy.x());
     const double s = (t_s >= traj_.duration_s()) ? chord_.back() + 1 : traj_.s_at(t_s);
@@ -190,7 +193,8 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     // APF supervisor.
     LogRow row;
     row.t_s = t;
-    const double phi = heading(t, x.p_W_m);
+    const TrajectoryPoint planned_now = traj.sample(t);
+    const double phi = heading(planned_now, x.p_W_m);
     const planning::ApfForces f = planning::compute_repulsive_forces(x.p_W_m, phi, obstacles, apf);
     row.f_rt = f.f_rt;
     row.f_rr = f.f_rr;
@@ -237,7 +241,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.sp_p_W_m = sp.p_W_m;
     row.sp_v_W_mps = sp.v_W_mps;
     row.sp_a_W_mps2 = sp.a_W_mps2;
-    row.plan_p_W_m = traj.sample(t).p_W_m;
+    row.plan_p_W_m = planned_now.p_W_m;
     row.p_W_m = x.p_W_m;
     row.v_W_mps = x.v_W_mps;
     row.rpy_rad = rpy_of(x.q_WB);
@@ -250,7 +254,11 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     } else {
       row.clearance_m = -1;
     }
-    sum.max_deviation_m = std::max(sum.max_deviation_m, traj.path().distance_to_path_m(x.p_W_m));
+    // Deviation from the planned path, at 20 Hz (the nearest-point search
+    // is the costliest part of the metrics; 5 cm of travel at 1 m/s).
+    if (k % kDeviationEvery == 0) {
+      sum.max_deviation_m = std::max(sum.max_deviation_m, traj.path().distance_to_path_m(x.p_W_m));
+    }
     sum.path_length_m += (x.p_W_m - prev_p).norm();
     prev_p = x.p_W_m;
     if (k % static_cast<long>(std::lround(s.sim.control_rate_hz)) == 0) {
@@ -320,9 +328,9 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     }
     if (last_off >= 0 && sum.apf_activations > 0) {
       double run_s = 0.0, best = 0.0;
-      for (size_t i = static_cast<size_t>(last_off); i < out->log.size(); ++i) {
+      for (size_t i = static_cast<size_t>(last_off); i < out->log.size(); i += kDeviationEvery) {
         if (traj.path().distance_to_path_m(out->log[i].p_W_m) <= 0.5) {
-          run_s += dt_c;
+          run_s += kDeviationEvery * dt_c;
           best = std::max(best, run_s);
         } else {
           run_s = 0.0;

@@ -170,7 +170,11 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
     flown_line.width_px = 4.f;
     flown_line.label = "flown";
     scene.lines = {plan_line, flown_line};
-    for (const auto& p : cloud) scene.points.push_back(p.cast<double>());
+    // The last scan without its ground rings (they would hide the scene).
+    const double ground_z = s.ground ? s.perception.ground_height_m : -1e300;
+    for (const auto& p : cloud) {
+      if (p.z() > ground_z) scene.points.push_back(p.cast<double>());
+    }
     render::SceneRenderOptions so;
     so.width = ro.width;
     so.height = ro.height;

@@ -564,9 +564,20 @@ ObstacleSpec read_obstacle(Section& item, const std::string& dir, MeshCache* mes
       o.shape.mesh = it->second;
     } else {
       if (const std::string e = file_kind_problem(o.shape.source, "a mesh file"); !e.empty()) s.fail(s.key("file"), e);
-      if (Status st = sim::load_mesh(o.shape.source, o.scale, &o.shape.mesh); !st.ok()) {
+      // Loaded unscaled and scaled here, in double, after a range check: a
+      // float vertex times the scale may not fit a float (UB in the cast).
+      if (Status st = sim::load_mesh(o.shape.source, 1.0, &o.shape.mesh); !st.ok()) {
         s.fail(s.key("file"), st.message);
       }
+      double extent_m = 0.0;
+      for (const auto& v : o.shape.mesh.vertices_m) {
+        extent_m = std::max(extent_m, v.cast<double>().cwiseAbs().maxCoeff() * o.scale);
+      }
+      if (!(extent_m <= kMaxCoordinate_m)) {
+        s.fail(s.key("file"), "mesh coordinates reach " + fmt(extent_m) + " m once scaled, beyond the " +
+                                  fmt(kMaxCoordinate_m) + " m limit: " + o.shape.source);
+      }
+      for (auto& v : o.shape.mesh.vertices_m) v = (v.cast<double>() * o.scale).cast<float>();
       meshes->emplace(cache_key, o.shape.mesh);
     }
   }

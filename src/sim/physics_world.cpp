@@ -23,8 +23,17 @@ constexpr double kShapeMargin_m = 0.004;
 
 }  // namespace
 
+// One dynamic body among static shapes: small pools (the defaults allocate
+// and clear room for 4096 manifolds and algorithms on every world).
+btDefaultCollisionConstructionInfo small_pools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 64;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 64;
+  return info;
+}
+
 struct PhysicsWorld::Impl {
-  btDefaultCollisionConfiguration config;
+  btDefaultCollisionConfiguration config{small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;

@@ -34,9 +34,9 @@ void fly(benchmark::State& state, const scenario::Scenario& s) {
 }  // namespace
 
 static void BM_FlightNoLidar(benchmark::State& state) {
-  // 50 m straight at 2 m/s: ~27 s planned; fly for exactly 30 s.
+  // 70 m straight at 2 m/s: 37 s planned; fly for exactly 30 s of it.
   const auto s = load("tests/app/scenarios/free_3d.yaml",
-                      {{"sensor.enabled", "false"}, {"mission.waypoints", "[[50, 0, 2]]"}, {"time_limit", "30"},
+                      {{"sensor.enabled", "false"}, {"mission.waypoints", "[[70, 0, 2]]"}, {"time_limit", "30"},
                        {"mission.goal_tolerance", "0.01"}});
   fly(state, s);
 }

@@ -64,3 +64,32 @@ TEST(Flight, SameSeedSameRunWithSensorNoise) {
   for (size_t i = 0; !differs && i < a.log.size(); ++i) differs = app::log_csv_row(a.log[i]) != app::log_csv_row(c.log[i]);
   EXPECT_TRUE(differs);
 }
+
+TEST(Flight, DegenerateButLegalWorldsRun) {
+  // A 30 degree horizontal FOV, and an obstacle the sensor never sees
+  // (beyond range_max): both complete without error or NaN.
+  for (const auto& ov : std::vector<std::vector<scenario::Override>>{
+           {{"sensor.fov_h_deg", "30"}},
+           {{"sensor.range_max", "5"},
+            {"world.obstacles", "[{box: {size: [2, 2, 2], xyz: [-30, 0, 3]}}]"}}}) {
+    const auto s = test::load("tests/app/scenarios/free_3d.yaml", ov);
+    const auto r = test::fly(s, app::Method::kModified);
+    EXPECT_EQ(r.summary.status, "reached_goal") << ov[0].key;
+    for (const auto& row : r.log) ASSERT_TRUE(row.f_t.allFinite() && row.p_W_m.allFinite());
+  }
+  // No obstacle is ever seen: zero clusters, no APF.
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml",
+                            {{"sensor.range_max", "5"},
+                             {"world.obstacles", "[{box: {size: [2, 2, 2], xyz: [-30, 0, 3]}}]"}});
+  const auto r = test::fly(s, app::Method::kModified);
+  EXPECT_EQ(r.summary.apf_activations, 0);
+  ASSERT_TRUE(r.summary.min_clearance_m.has_value());
+  EXPECT_GT(*r.summary.min_clearance_m, 25.0);
+}
+
+TEST(Flight, KhatibFliesTheFieldAloneToTheGoal) {
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml", {{"mission.waypoints", "[[20, 5, 3]]"}});
+  const auto r = test::fly(s, app::Method::kKhatib);
+  EXPECT_EQ(r.summary.status, "reached_goal");
+  EXPECT_GT(r.summary.apf_active_s, 0.0);  // the field flies the whole way
+}
