@@ -11,6 +11,7 @@ endif()
 
 option(APFSIM_BUILD_TESTS "Build unit tests and benchmarks" ON)
 option(APFSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(APFSIM_FUZZ "Build the libFuzzer target fuzz_scenario (clang only; run tools/fuzz.sh)" OFF)
 
 set(APFSIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
 if(APFSIM_SANITIZE)
@@ -30,6 +31,10 @@ add_subdirectory(src/sim)
 add_subdirectory(src/render)
 add_subdirectory(src/scenario)
 add_subdirectory(src/app)
+
+if(APFSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(APFSIM_BUILD_TESTS)
   enable_testing()

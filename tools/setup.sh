@@ -17,6 +17,7 @@ PACKAGES=(
   libpng-dev               # render: PNG output
   fonts-dejavu-core        # render: plot labels (cairo "DejaVu Sans")
   libyaml-cpp-dev          # scenario files
+  clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

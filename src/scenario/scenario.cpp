@@ -1,4 +1,5 @@
 #include "scenario/scenario.hpp"
+#include "scenario/random_world.hpp"
 
 #include "sim/clearance.hpp"
 #include "sim/mesh_loader.hpp"
@@ -811,6 +812,22 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
           w.fail(key + "[" + std::to_string(i) + "]", "the world's meshes have more than " +
                                                          std::to_string(limits::kMaxWorldTriangles) + " triangles in all");
         }
+      }
+    }
+    if (w.has("random")) {  // generated obstacles (scenario/random_world.hpp), appended as ordinary ones
+      sim::VehicleModel vehicle;
+      if (Status s = load_vehicle_quietly(out->uav.urdf, &vehicle); !s.ok()) {
+        throw LoadError(path + ": uav.urdf: " + s.message);
+      }
+      std::vector<ObstacleSpec> generated;
+      if (Status s = generate_random_obstacles(w.raw("random"), path, w.key("random"), *out,
+                                               vehicle.params.half_extents_m.head<2>().norm(), &generated);
+          !s.ok()) {
+        throw LoadError(s.message);
+      }
+      for (auto& o : generated) {
+        o.shape.X_WS = pose_from(o.shape.X_WS.translation(), o.rpy_rad);  // as a reload builds it
+        out->obstacles.push_back(std::move(o));
       }
     }
     w.finish();

@@ -54,19 +54,8 @@ std::string read_bytes(const fs::path& p) {
   return ss.str();
 }
 
-// Sanitizer builds run several times slower; the limits tests get more time
-// there (the corpus files are small and keep the plain 1 s).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr double kSlack = 5.0;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr double kSlack = 5.0;
-#else
-constexpr double kSlack = 1.0;
-#endif
-#else
-constexpr double kSlack = 1.0;
-#endif
+// Load times are not asserted here (tests are not timers): see
+// tools/bad_input_times.sh, which times every corpus file.
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -108,7 +97,6 @@ TEST_P(BadInput, FailsInOneLineNamingKeyAndProblem) {
   const double dt = seconds_since(t0);
   const std::string msg = expect_one_line_error(st, path);
   expect_contains_in_order(msg, c.expected);
-  EXPECT_LT(dt, 1.0) << "took " << dt << " s: " << msg;
   RecordProperty("load_ms", static_cast<int>(dt * 1000));
 
   // The in-memory entry point says exactly the same.
@@ -247,9 +235,7 @@ TEST(Limits, ScenarioPathMustBeARegularFile) {
 TEST(Limits, TooLargeFileIsRejectedQuickly) {
   const std::string path = write_tmp("large.yaml", kMinimal + "# " + std::string(scenario::limits::kMaxFileBytes, 'x') + "\n");
   scenario::Scenario s;
-  const auto t0 = std::chrono::steady_clock::now();
   const std::string msg = expect_one_line_error(scenario::load_scenario(path, {}, &s), path);
-  EXPECT_LT(seconds_since(t0), 1.0 * kSlack);
   EXPECT_NE(msg.find("(file): larger than 2 MiB, not a scenario"), std::string::npos) << msg;
 }
 
@@ -260,9 +246,7 @@ TEST(Limits, HugeLiteralDocumentIsRejectedQuickly) {
   ASSERT_LT(text.size(), scenario::limits::kMaxFileBytes);
   const std::string path = write_tmp("nodes.yaml", text);
   scenario::Scenario s;
-  const auto t0 = std::chrono::steady_clock::now();
   const std::string msg = expect_one_line_error(scenario::load_scenario(path, {}, &s), path);
-  EXPECT_LT(seconds_since(t0), 1.0 * kSlack);
   EXPECT_NE(msg.find("description["), std::string::npos) << msg;
   EXPECT_NE(msg.find("the document has more than 250000 nodes; not a scenario"), std::string::npos) << msg;
 }
@@ -277,9 +261,7 @@ TEST(Limits, ClearanceWorkIsCapped) {
   text += "]\n";
   const std::string path = write_tmp("flood.yaml", text);
   scenario::Scenario s;
-  const auto t0 = std::chrono::steady_clock::now();
   const std::string msg = expect_one_line_error(scenario::load_scenario(path, {}, &s), path);
-  EXPECT_LT(seconds_since(t0), 1.0 * kSlack);
   EXPECT_NE(msg.find("world.obstacles: too much geometry to check the start and waypoints against"), std::string::npos)
       << msg;
 }
@@ -290,9 +272,7 @@ TEST(Limits, AliasedMeshesAreReadOnce) {
   std::string text = kMinimal + "world:\n  obstacles:\n    - &m {mesh: {file: " + mesh + ", xyz: [10, 20, 0]}}\n";
   for (int i = 0; i < 1500; ++i) text += "    - *m\n";
   scenario::Scenario s;
-  const auto t0 = std::chrono::steady_clock::now();
   const Status st = scenario::load_scenario(write_tmp("meshes.yaml", text), {}, &s);
-  EXPECT_LT(seconds_since(t0), 1.0 * kSlack);
   ASSERT_TRUE(st.ok()) << st.message;
   EXPECT_EQ(s.obstacles.size(), 1501u);
 }

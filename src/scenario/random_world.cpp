@@ -1,0 +1,619 @@
+#include "scenario/random_world.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <iomanip>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace apfsim::scenario {
+
+namespace {
+
+struct RandomWorldError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+constexpr double kMaxCoordinate_m = 1e5;
+constexpr int kMaxCount = 10000;
+constexpr double kMaxGridCells = 16e6;
+constexpr int kDrawsPerObstacle = 200;
+
+std::string fmt(double v) {
+  if (std::isfinite(v) && std::floor(v) == v && std::abs(v) <= 9007199254740992.0) {
+    return std::to_string(static_cast<std::int64_t>(v));
+  }
+  std::ostringstream os;
+  os << std::setprecision(12) << v;
+  return os.str();
+}
+
+// A value from the file in a one-line message.
+std::string shown(const std::string& s) {
+  std::string out;
+  for (const char c : s.substr(0, 80)) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
+  if (s.size() > 80) out += "...";
+  return out;
+}
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string got(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return ", got a list";
+    case YAML::NodeType::Map: return ", got a mapping";
+    case YAML::NodeType::Null: return ", got nothing";
+    case YAML::NodeType::Scalar: return ", got '" + shown(n.Scalar()) + "'";
+    default: return "";
+  }
+}
+
+// The `world.random` mapping, read with the loader's checks: types, finite
+// numbers, ranges, and no keys beyond those known.
+class Reader {
+ public:
+  Reader(std::string file, std::string path, const YAML::Node& node)
+      : file_(std::move(file)), path_(std::move(path)), node_(node) {
+    if (!node_.IsMap()) fail(path_, "expected a mapping (kind, count, area, ...)" + got(node_));
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    throw RandomWorldError(file_ + ": " + key + ": " + what);
+  }
+  std::string key(const std::string& k) const { return path_ + "." + k; }
+
+  bool has(const std::string& k) {
+    known_.insert(k);
+    return static_cast<bool>(node_[k]) && !node_[k].IsNull();
+  }
+
+  double check_number(const std::string& where, const YAML::Node& n, double lo, double hi, bool lo_open) const {
+    if (!n.IsScalar()) fail(where, "expected a number" + got(n));
+    double v = 0.0;
+    if (!YAML::convert<double>::decode(n, v)) fail(where, "expected a number, got '" + shown(n.Scalar()) + "'");
+    if (!std::isfinite(v)) fail(where, "must be a finite number, got " + shown(n.Scalar()));
+    if (lo_open ? !(v > lo) : !(v >= lo)) {
+      fail(where, "must be " + std::string(lo_open ? "> " : ">= ") + fmt(lo) + ", got " + shown(n.Scalar()));
+    }
+    if (!(v <= hi)) fail(where, "must be <= " + fmt(hi) + ", got " + shown(n.Scalar()));
+    return v;
+  }
+
+  double number(const std::string& k, double def, double lo, double hi, bool lo_open) {
+    if (!has(k)) return def;
+    return check_number(key(k), node_[k], lo, hi, lo_open);
+  }
+
+  std::int64_t integer(const std::string& k, std::int64_t def, std::int64_t lo, std::int64_t hi, bool required) {
+    if (!has(k)) {
+      if (required) fail(key(k), "required key missing");
+      return def;
+    }
+    const double v = check_number(key(k), node_[k], static_cast<double>(lo), static_cast<double>(hi), false);
+    if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + shown(node_[k].Scalar()));
+    return static_cast<std::int64_t>(v);
+  }
+
+  std::vector<double> list(const std::string& k, size_t n, const std::string& what, double lo, double hi,
+                           bool lo_open) {
+    const YAML::Node v = node_[k];
+    if (!v.IsSequence()) fail(key(k), "expected " + what + got(v));
+    if (v.size() != n) fail(key(k), "expected " + what + ", got " + std::to_string(v.size()) + " numbers");
+    std::vector<double> out;
+    for (size_t i = 0; i < n; ++i) {
+      out.push_back(check_number(key(k) + "[" + std::to_string(i) + "]", v[i], lo, hi, lo_open));
+    }
+    return out;
+  }
+
+  // [min, max] with lo < min <= max <= hi.
+  void range(const std::string& k, double* mn, double* mx, double lo, double hi) {
+    if (!has(k)) return;
+    const auto v = list(k, 2, "[min, max]", lo, hi, true);
+    if (v[1] < v[0]) fail(key(k), "max " + fmt(v[1]) + " is below min " + fmt(v[0]));
+    *mn = v[0];
+    *mx = v[1];
+  }
+
+  std::string choice(const std::string& k, const std::vector<std::string>& options) {
+    if (!has(k)) fail(key(k), "required key missing");
+    const YAML::Node n = node_[k];
+    std::string all;
+    for (const auto& o : options) all += (all.empty() ? "" : " | ") + o;
+    if (!n.IsScalar()) fail(key(k), "expected one of " + all + got(n));
+    const std::string v = n.Scalar();
+    if (std::find(options.begin(), options.end(), v) == options.end()) {
+      fail(key(k), "expected one of " + all + ", got '" + shown(v) + "'");
+    }
+    return v;
+  }
+
+  void finish() const {
+    for (const auto& kv : node_) {
+      if (!kv.first.IsScalar()) fail(path_, "keys must be plain strings");
+      const std::string k = kv.first.Scalar();
+      if (known_.count(k)) continue;
+      std::string best;
+      size_t best_d = 1000;
+      for (const auto& cand : known_) {
+        const size_t d = edit_distance(k, cand);
+        if (d < best_d) {
+          best_d = d;
+          best = cand;
+        }
+      }
+      std::string msg = "unknown key";
+      if (!best.empty() && best_d <= std::max<size_t>(2, k.size() / 3)) msg += " (did you mean '" + best + "'?)";
+      fail(key(shown(k)), msg);
+    }
+  }
+
+  YAML::Node node(const std::string& k) { return node_[k]; }
+
+ private:
+  std::string file_, path_;
+  YAML::Node node_;
+  std::set<std::string> known_;
+};
+
+// Values on a 1e-6 grid: printed with 15 significant digits (the resolved
+// YAML) they read back as the identical double, so a resolved scenario
+// reloads to the identical world. (N / 1e6 is correctly rounded, hence the
+// nearest double to the decimal N e-6.)
+double q6(double v) { return std::round(v * 1e6) / 1e6; }
+
+Eigen::Isometry3d pose_of(const Vec3& xyz, const Vec3& rpy) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = xyz;
+  return X;
+}
+
+ObstacleSpec make_box(const Vec3& size, const Vec3& xyz, double yaw) {
+  ObstacleSpec o;
+  o.shape.kind = Shape::Kind::kBox;
+  o.shape.box_size_m = Vec3(q6(size.x()), q6(size.y()), q6(size.z()));
+  o.rpy_rad = Vec3(0, 0, q6(yaw));
+  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  return o;
+}
+
+ObstacleSpec make_cylinder(double r, double h, const Vec3& xyz) {
+  ObstacleSpec o;
+  o.shape.kind = Shape::Kind::kCylinder;
+  o.shape.radius_m = q6(r);
+  o.shape.height_m = q6(h);
+  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  return o;
+}
+
+ObstacleSpec make_sphere(double r, const Vec3& xyz) {
+  ObstacleSpec o;
+  o.shape.kind = Shape::Kind::kSphere;
+  o.shape.radius_m = q6(r);
+  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  return o;
+}
+
+// One obstacle of a kind, drawn in a fixed order of draws.
+ObstacleSpec draw_obstacle(const RandomWorldSpec& s, const std::string& kind, std::mt19937_64& rng) {
+  const double x = uniform(rng, s.x_min_m, s.x_max_m);
+  const double y = uniform(rng, s.y_min_m, s.y_max_m);
+  if (kind == "forest" || kind == "cylinder") {
+    const double r = uniform(rng, s.radius_min_m, s.radius_max_m);
+    const double h = uniform(rng, s.height_min_m, s.height_max_m);
+    return make_cylinder(r, h, Vec3(x, y, 0.5 * q6(h)));
+  }
+  if (kind == "walls" || kind == "wall") {
+    const double yaw = uniform(rng, 0.0, kPi);
+    const double len = uniform(rng, s.length_min_m, s.length_max_m);
+    const double h = uniform(rng, s.height_min_m, s.height_max_m);
+    return make_box(Vec3(len, s.thickness_m, h), Vec3(x, y, 0.5 * q6(h)), yaw);
+  }
+  if (kind == "box") {
+    const double yaw = uniform(rng, 0.0, kPi);
+    const double sx = uniform(rng, s.box_min_m, s.box_max_m);
+    const double sy = uniform(rng, s.box_min_m, s.box_max_m);
+    const double h = uniform(rng, s.height_min_m, s.height_max_m);
+    return make_box(Vec3(sx, sy, h), Vec3(x, y, 0.5 * q6(h)), yaw);
+  }
+  // sphere
+  const double r = uniform(rng, s.sphere_radius_min_m, s.sphere_radius_max_m);
+  const double z = uniform(rng, s.sphere_z_min_m, s.sphere_z_max_m);
+  return make_sphere(r, Vec3(x, y, z));
+}
+
+// The edges of the maze grid laid from (x_min, y_min) at the cell pitch.
+struct MazeEdge {
+  Vec2 a, b;  // end points
+  bool along_x = true;
+};
+
+std::vector<MazeEdge> maze_edges(const RandomWorldSpec& s) {
+  const int nx = static_cast<int>(std::floor((s.x_max_m - s.x_min_m) / s.cell_m + 1e-9));
+  const int ny = static_cast<int>(std::floor((s.y_max_m - s.y_min_m) / s.cell_m + 1e-9));
+  std::vector<MazeEdge> e;
+  for (int j = 0; j <= ny; ++j) {  // lines y = const, segments along x
+    for (int i = 0; i < nx; ++i) {
+      e.push_back({Vec2(s.x_min_m + i * s.cell_m, s.y_min_m + j * s.cell_m),
+                   Vec2(s.x_min_m + (i + 1) * s.cell_m, s.y_min_m + j * s.cell_m), true});
+    }
+  }
+  for (int i = 0; i <= nx; ++i) {  // lines x = const, segments along y
+    for (int j = 0; j < ny; ++j) {
+      e.push_back({Vec2(s.x_min_m + i * s.cell_m, s.y_min_m + j * s.cell_m),
+                   Vec2(s.x_min_m + i * s.cell_m, s.y_min_m + (j + 1) * s.cell_m), false});
+    }
+  }
+  return e;
+}
+
+ObstacleSpec maze_wall(const RandomWorldSpec& s, const MazeEdge& e, double h) {
+  const Vec2 mid = 0.5 * (e.a + e.b);
+  // Each segment overlaps its neighbours by half a thickness, closing corners.
+  const Vec3 size = e.along_x ? Vec3(s.cell_m + s.thickness_m, s.thickness_m, h)
+                              : Vec3(s.thickness_m, s.cell_m + s.thickness_m, h);
+  return make_box(size, Vec3(mid.x(), mid.y(), 0.5 * q6(h)), 0.0);
+}
+
+bool clear_of(const Footprint& f, const std::vector<Vec2>& points, double clear_radius_m) {
+  for (const auto& p : points) {
+    if (footprint_distance(f, p) < clear_radius_m) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- draws
+
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+double uniform(std::mt19937_64& rng, double lo, double hi) {
+  const double u = uniform01(rng);
+  const double v = lo + (hi - lo) * u;
+  return v < hi ? v : lo;  // rounding can reach hi; keep [lo, hi) (lo when lo == hi)
+}
+
+std::size_t uniform_index(std::mt19937_64& rng, std::size_t n) {
+  const std::size_t i = static_cast<std::size_t>(uniform01(rng) * static_cast<double>(n));
+  return std::min(i, n - 1);
+}
+
+std::mt19937_64 attempt_rng(std::uint64_t seed, int attempt) {
+  // splitmix64 of the seed stepped by the golden ratio per attempt.
+  std::uint64_t z = seed + static_cast<std::uint64_t>(attempt + 1) * 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z = z ^ (z >> 31);
+  return std::mt19937_64(z);
+}
+
+// ---------------------------------------------------------------- footprints
+
+Footprint footprint_of(const Shape& s) {
+  Footprint f;
+  const Mat3 R = s.X_WS.linear();
+  const Vec3 t = s.X_WS.translation();
+  f.c = t.head<2>();
+  const bool upright = std::abs(R(2, 2)) > 1.0 - 1e-9;
+  auto rect_from_box = [&](const Vec3& lo, const Vec3& hi) {  // world bounding rectangle
+    f.kind = Footprint::Kind::kRect;
+    f.c = 0.5 * (lo + hi).head<2>();
+    f.half_m = 0.5 * (hi - lo).head<2>();
+    f.yaw_rad = 0.0;
+  };
+  switch (s.kind) {
+    case Shape::Kind::kSphere:
+      f.kind = Footprint::Kind::kCircle;
+      f.radius_m = s.radius_m;
+      return f;
+    case Shape::Kind::kCylinder:
+      if (upright) {
+        f.kind = Footprint::Kind::kCircle;
+        f.radius_m = s.radius_m;
+        return f;
+      } else {
+        const Vec3 axis = R.col(2);
+        Vec3 h;
+        for (int i = 0; i < 3; ++i) {
+          h[i] = std::abs(axis[i]) * 0.5 * s.height_m + s.radius_m * std::sqrt(std::max(0.0, 1.0 - axis[i] * axis[i]));
+        }
+        rect_from_box(t - h, t + h);
+        return f;
+      }
+    case Shape::Kind::kBox:
+      if (upright) {
+        f.kind = Footprint::Kind::kRect;
+        f.half_m = 0.5 * s.box_size_m.head<2>();
+        f.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+        return f;
+      } else {
+        const Vec3 h = R.cwiseAbs() * (0.5 * s.box_size_m);
+        rect_from_box(t - h, t + h);
+        return f;
+      }
+    case Shape::Kind::kMesh: {
+      if (s.mesh.vertices_m.empty()) {
+        rect_from_box(t, t);
+        return f;
+      }
+      Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (const auto& v : s.mesh.vertices_m) {
+        const Vec3 w = s.X_WS * v.cast<double>();
+        lo = lo.cwiseMin(w);
+        hi = hi.cwiseMax(w);
+      }
+      rect_from_box(lo, hi);
+      return f;
+    }
+  }
+  return f;
+}
+
+double footprint_distance(const Footprint& f, const Vec2& p) {
+  const Vec2 d = p - f.c;
+  if (f.kind == Footprint::Kind::kCircle) return d.norm() - f.radius_m;
+  const double c = std::cos(f.yaw_rad), s = std::sin(f.yaw_rad);
+  const Vec2 local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  const Vec2 q = local.cwiseAbs() - f.half_m;
+  return q.cwiseMax(0.0).norm() + std::min(std::max(q.x(), q.y()), 0.0);
+}
+
+// ---------------------------------------------------------------- path check
+
+bool path_exists(const std::vector<Footprint>& footprints, const PathCheck& check, const std::vector<Vec2>& points,
+                 std::string* why) {
+  auto say = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  const double res = check.resolution_m;
+  const int nx = std::max(1, static_cast<int>(std::ceil((check.hi.x() - check.lo.x()) / res)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((check.hi.y() - check.lo.y()) / res)));
+  std::vector<std::uint8_t> blocked(static_cast<size_t>(nx) * static_cast<size_t>(ny), 0);
+  auto center = [&](int i, int j) { return Vec2(check.lo.x() + (i + 0.5) * res, check.lo.y() + (j + 0.5) * res); };
+  for (const auto& f : footprints) {
+    const double reach = (f.kind == Footprint::Kind::kCircle ? f.radius_m : f.half_m.norm()) + check.inflation_m;
+    const int i0 = std::max(0, static_cast<int>(std::floor((f.c.x() - reach - check.lo.x()) / res)));
+    const int i1 = std::min(nx - 1, static_cast<int>(std::floor((f.c.x() + reach - check.lo.x()) / res)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((f.c.y() - reach - check.lo.y()) / res)));
+    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((f.c.y() + reach - check.lo.y()) / res)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        auto& b = blocked[static_cast<size_t>(j) * nx + i];
+        if (!b && footprint_distance(f, center(i, j)) < check.inflation_m) b = 1;
+      }
+    }
+  }
+  auto cell_of = [&](const Vec2& p, int* i, int* j) {
+    *i = static_cast<int>(std::floor((p.x() - check.lo.x()) / res));
+    *j = static_cast<int>(std::floor((p.y() - check.lo.y()) / res));
+    return *i >= 0 && *j >= 0 && *i < nx && *j < ny;
+  };
+  if (points.empty()) return true;
+  auto name = [&](size_t k) {
+    return k == 0 ? std::string("the start") : k + 1 == points.size() ? std::string("the goal")
+                                                                      : "waypoint " + std::to_string(k - 1);
+  };
+  std::vector<size_t> idx;
+  for (size_t k = 0; k < points.size(); ++k) {
+    int i = 0, j = 0;
+    if (!cell_of(points[k], &i, &j)) return say(name(k) + " is outside the path-check domain");
+    const size_t c = static_cast<size_t>(j) * nx + i;
+    if (blocked[c]) return say(name(k) + " is in a blocked cell");
+    idx.push_back(c);
+  }
+  // Breadth-first flood from the start over 4-connected free cells.
+  std::vector<std::uint8_t> seen(blocked.size(), 0);
+  std::deque<size_t> open{idx[0]};
+  seen[idx[0]] = 1;
+  while (!open.empty()) {
+    const size_t c = open.front();
+    open.pop_front();
+    const int i = static_cast<int>(c % nx), j = static_cast<int>(c / nx);
+    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int a = i + di[k], b = j + dj[k];
+      if (a < 0 || b < 0 || a >= nx || b >= ny) continue;
+      const size_t n = static_cast<size_t>(b) * nx + a;
+      if (blocked[n] || seen[n]) continue;
+      seen[n] = 1;
+      open.push_back(n);
+    }
+  }
+  for (size_t k = 1; k < idx.size(); ++k) {
+    if (!seen[idx[k]]) return say(name(k) + " is not reachable from the start");
+  }
+  return true;
+}
+
+PathCheck path_check_for(const RandomWorldSpec& spec, const RandomWorldContext& ctx) {
+  PathCheck c;
+  Vec2 lo(spec.x_min_m, spec.y_min_m), hi(spec.x_max_m, spec.y_max_m);
+  lo = lo.cwiseMin(ctx.start_W_m.head<2>());
+  hi = hi.cwiseMax(ctx.start_W_m.head<2>());
+  for (const auto& w : ctx.waypoints_W_m) {
+    lo = lo.cwiseMin(w.head<2>());
+    hi = hi.cwiseMax(w.head<2>());
+  }
+  c.lo = lo - Vec2::Constant(spec.search_margin_m);
+  c.hi = hi + Vec2::Constant(spec.search_margin_m);
+  c.resolution_m = spec.resolution_m;
+  c.inflation_m = ctx.vehicle_radius_m + spec.margin_m;
+  return c;
+}
+
+// ---------------------------------------------------------------- parse
+
+Status parse_random_world(const YAML::Node& node, const std::string& file, const std::string& key,
+                          RandomWorldSpec* out) {
+  try {
+    *out = RandomWorldSpec{};
+    Reader r(file, key, node);
+    RandomWorldSpec& s = *out;
+    s.kind = r.choice("kind", {"forest", "walls", "maze", "mixed"});
+    s.count = static_cast<int>(r.integer("count", 0, 1, kMaxCount, true));
+    if (!r.has("area")) r.fail(r.key("area"), "required key missing");
+    const auto a = r.list("area", 4, "[xmin, ymin, xmax, ymax]", -kMaxCoordinate_m, kMaxCoordinate_m, false);
+    if (!(a[2] > a[0])) r.fail(r.key("area"), "xmax " + fmt(a[2]) + " must be > xmin " + fmt(a[0]));
+    if (!(a[3] > a[1])) r.fail(r.key("area"), "ymax " + fmt(a[3]) + " must be > ymin " + fmt(a[1]));
+    s.x_min_m = a[0];
+    s.y_min_m = a[1];
+    s.x_max_m = a[2];
+    s.y_max_m = a[3];
+    if (r.has("seed")) s.seed = static_cast<std::uint64_t>(r.integer("seed", 0, 0, std::int64_t{1} << 53, false));
+    s.clear_radius_m = r.number("clear_radius", s.clear_radius_m, 0.0, 1e4, false);
+    s.margin_m = r.number("margin", s.margin_m, 0.0, 100.0, false);
+    s.resolution_m = r.number("resolution", s.resolution_m, 0.01, 10.0, false);
+    s.search_margin_m = r.number("search_margin", s.search_margin_m, 0.0, 1e4, false);
+    s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts, 1, 10000, false));
+    r.range("radius", &s.radius_min_m, &s.radius_max_m, 0.0, 1e3);
+    r.range("height", &s.height_min_m, &s.height_max_m, 0.0, 1e3);
+    r.range("length", &s.length_min_m, &s.length_max_m, 0.0, 1e4);
+    s.thickness_m = r.number("thickness", s.thickness_m, 0.0, 1e3, true);
+    s.cell_m = r.number("cell", s.cell_m, 0.0, 1e4, true);
+    r.range("box_size", &s.box_min_m, &s.box_max_m, 0.0, 1e3);
+    r.range("sphere_radius", &s.sphere_radius_min_m, &s.sphere_radius_max_m, 0.0, 1e3);
+    if (r.has("sphere_z")) {
+      const auto z = r.list("sphere_z", 2, "[min, max]", -kMaxCoordinate_m, kMaxCoordinate_m, false);
+      if (z[1] < z[0]) r.fail(r.key("sphere_z"), "max " + fmt(z[1]) + " is below min " + fmt(z[0]));
+      s.sphere_z_min_m = z[0];
+      s.sphere_z_max_m = z[1];
+    }
+    r.finish();
+  } catch (const RandomWorldError& e) {
+    return Status::Error(Status::Code::kInvalidInput, e.what());
+  } catch (const YAML::Exception& e) {
+    return Status::Error(Status::Code::kInvalidInput, file + ": " + key + ": " + e.msg);
+  }
+  return Status::Ok();
+}
+
+// ---------------------------------------------------------------- generate
+
+Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldContext& ctx, const std::string& file,
+                             const std::string& key, RandomWorldResult* out) {
+  *out = RandomWorldResult{};
+  auto error = [&](const std::string& k, const std::string& what) {
+    return Status::Error(Status::Code::kInvalidInput, file + ": " + k + ": " + what);
+  };
+  const std::uint64_t seed = spec.seed.value_or(ctx.scenario_seed);
+  out->seed = seed;
+  const PathCheck check = path_check_for(spec, ctx);
+  const double need = check.inflation_m + spec.resolution_m;
+  if (spec.clear_radius_m < need) {
+    return error(key + ".clear_radius", "must be >= the vehicle radius + margin + resolution (" + fmt(need) +
+                                            " m) so that the start and waypoints stay free, got " +
+                                            fmt(spec.clear_radius_m));
+  }
+  const double cells = std::ceil((check.hi.x() - check.lo.x()) / spec.resolution_m) *
+                       std::ceil((check.hi.y() - check.lo.y()) / spec.resolution_m);
+  if (cells > kMaxGridCells) {
+    return error(key + ".resolution", "the path-check grid would have " + fmt(cells) + " cells (more than " +
+                                          fmt(kMaxGridCells) + "); use a coarser resolution or a smaller area");
+  }
+  std::vector<Vec2> points{ctx.start_W_m.head<2>()};
+  for (const auto& w : ctx.waypoints_W_m) points.push_back(w.head<2>());
+  std::vector<Footprint> fixed;
+  for (const auto& o : ctx.fixed_obstacles) fixed.push_back(footprint_of(o));
+
+  std::vector<MazeEdge> edges;
+  if (spec.kind == "maze") {
+    for (const auto& e : maze_edges(spec)) {
+      if (clear_of(footprint_of(maze_wall(spec, e, 1.0).shape), points, spec.clear_radius_m)) edges.push_back(e);
+    }
+    if (edges.size() < static_cast<size_t>(spec.count)) {
+      return error(key + ".count", "the maze grid (cell " + fmt(spec.cell_m) + " m over the area) has " +
+                                       std::to_string(edges.size()) +
+                                       " wall positions clear of the start and waypoints, fewer than " +
+                                       std::to_string(spec.count));
+    }
+  }
+  static const char* kMixed[] = {"cylinder", "box", "sphere", "wall"};
+  int placement_failures = 0;
+  std::string last_why;
+  for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
+    std::mt19937_64 rng = attempt_rng(seed, attempt);
+    std::vector<ObstacleSpec> obs;
+    std::vector<Footprint> fps = fixed;
+    bool placed = true;
+    if (spec.kind == "maze") {
+      std::vector<MazeEdge> e = edges;
+      for (int k = 0; k < spec.count; ++k) {  // partial Fisher-Yates: count distinct edges
+        const size_t pick = static_cast<size_t>(k) + uniform_index(rng, e.size() - static_cast<size_t>(k));
+        std::swap(e[static_cast<size_t>(k)], e[pick]);
+        const double h = uniform(rng, spec.height_min_m, spec.height_max_m);
+        obs.push_back(maze_wall(spec, e[static_cast<size_t>(k)], h));
+        fps.push_back(footprint_of(obs.back().shape));
+      }
+    } else {
+      for (int k = 0; k < spec.count && placed; ++k) {
+        placed = false;
+        for (int d = 0; d < kDrawsPerObstacle && !placed; ++d) {
+          const std::string kind = spec.kind == "mixed" ? kMixed[uniform_index(rng, 4)] : spec.kind;
+          ObstacleSpec o = draw_obstacle(spec, kind, rng);
+          const Footprint f = footprint_of(o.shape);
+          if (!clear_of(f, points, spec.clear_radius_m)) continue;
+          obs.push_back(std::move(o));
+          fps.push_back(f);
+          placed = true;
+        }
+      }
+    }
+    if (!placed) {
+      ++placement_failures;
+      continue;
+    }
+    if (path_exists(fps, check, points, &last_why)) {
+      out->obstacles = std::move(obs);
+      out->attempts = attempt + 1;
+      return Status::Ok();
+    }
+  }
+  if (placement_failures == spec.max_attempts) {
+    return error(key + ".count", "could not place " + std::to_string(spec.count) +
+                                     " obstacles in the area outside the clear radius (" + fmt(spec.clear_radius_m) +
+                                     " m around the start and waypoints); use a larger area or a smaller clear_radius");
+  }
+  return error(key, "no world with a free path from the start through the waypoints to the goal (clearance " +
+                        fmt(check.inflation_m) + " m = vehicle radius + margin) in " +
+                        std::to_string(spec.max_attempts) + " attempts from seed " + std::to_string(seed) + " (" +
+                        last_why + "); use fewer obstacles, a larger area or a smaller margin");
+}
+
+Status generate_random_obstacles(const YAML::Node& node, const std::string& file, const std::string& key,
+                                 const Scenario& partial, double vehicle_radius_m, std::vector<ObstacleSpec>* out) {
+  RandomWorldSpec spec;
+  if (Status st = parse_random_world(node, file, key, &spec); !st.ok()) return st;
+  RandomWorldContext ctx;
+  ctx.start_W_m = partial.uav.start_W_m;
+  ctx.waypoints_W_m = partial.mission.waypoints_W_m;
+  for (const auto& o : partial.obstacles) ctx.fixed_obstacles.push_back(o.shape);
+  ctx.vehicle_radius_m = vehicle_radius_m;
+  ctx.scenario_seed = partial.seed;
+  RandomWorldResult result;
+  if (Status st = generate_random_world(spec, ctx, file, key, &result); !st.ok()) return st;
+  *out = std::move(result.obstacles);
+  return Status::Ok();
+}
+
+}  // namespace apfsim::scenario
