@@ -1,5 +1,6 @@
 #include "app/commands.hpp"
 
+#include "app/batch.hpp"
 #include "app/files.hpp"
 #include "app/flight.hpp"
 #include "app/json.hpp"
@@ -181,7 +182,6 @@ int cmd_run(const VerbSpec& spec, const ParsedArgs& args) {
   RenderOptions render;
   if (!render_options(args, spec, &render)) return 2;
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-" + method_name(m);
-  install_signal_handlers();
   return run_one(s, m, dir, args.has("save-clouds"), render, nullptr);
 }
 
@@ -191,7 +191,6 @@ int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
   RenderOptions render;
   if (!render_options(args, spec, &render)) return 2;
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-compare";
-  install_signal_handlers();
   std::string js_mod, js_conv;
   if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod); rc != 0) return rc;
   if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv); rc != 0) return rc;
@@ -289,6 +288,72 @@ int cmd_render(const VerbSpec& spec, const ParsedArgs& args) {
   return rc;
 }
 
+int cmd_generate(const VerbSpec& spec, const ParsedArgs& args) {
+  ParsedArgs with_seed = args;
+  if (args.has("seed")) {
+    std::vector<std::uint64_t> seeds;
+    std::string err;
+    const std::string text = args.get(spec, "seed");
+    if (!parse_seed_list(text, &seeds, &err) || seeds.size() != 1) {
+      return bad_input("apfsim generate: --seed " + text + ": expected one whole number from 0 to 2^53");
+    }
+    with_seed.values["set"].push_back("seed=" + std::to_string(seeds[0]));  // after the user's --set: it wins
+  }
+  if (!args.has("out")) return bad_input("apfsim generate: --out FILE.yaml is required");
+  scenario::Scenario s;
+  if (!load(args.positional[0], with_seed, &s)) return 2;
+  const std::string out = args.get(spec, "out");
+  std::string err;
+  const fs::path parent = fs::path(out).parent_path();
+  if (!parent.empty() && !make_dirs(parent.string(), &err)) return bad_input("apfsim generate: --out " + err);
+  if (!write_file_atomic(out, scenario::to_resolved_yaml(s, std::nullopt), &err)) {
+    std::cerr << "apfsim generate: " << err << "\n";
+    return 1;
+  }
+  std::printf("generated %s (seed %llu): %zu obstacles -> %s\n", s.name.c_str(),
+              static_cast<unsigned long long>(s.seed), s.obstacles.size(), out.c_str());
+  return 0;
+}
+
+int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
+  BatchOptions o;
+  std::string err;
+  auto fail = [&](const std::string& e) { return bad_input("apfsim batch: " + e); };
+  o.scenarios = args.positional;
+  if (!args.has("out")) return fail("--out DIR is required");
+  o.out_dir = args.get(spec, "out");
+  if (!parse_method_list(args.get(spec, "methods"), &o.methods, &err)) return fail(err);
+  if (!parse_seed_list(args.get(spec, "seeds"), &o.seeds, &err)) return fail(err);
+  if (!parse_shard(args.get(spec, "shard"), &o.shard_k, &o.shard_n, &err)) return fail(err);
+  if (args.has("jobs")) {
+    const std::string j = args.get(spec, "jobs");
+    std::vector<std::uint64_t> v;
+    if (!parse_seed_list(j, &v, &err) || v.size() != 1 || v[0] < 1 || v[0] > 4096) {
+      return fail("--jobs " + j + ": expected a whole number from 1 to 4096");
+    }
+    o.jobs = static_cast<int>(v[0]);
+  }
+  for (const auto& text : args.all("set")) {
+    scenario::Override ov;
+    if (!scenario::parse_override(text, &ov, &err)) return bad_input("apfsim: " + err);
+    o.overrides.push_back(ov);
+  }
+  RenderOptions render;
+  if (!parse_image_size(args.get(spec, "image-size"), &render, &err)) return bad_input(err);
+  o.image_width = render.width;
+  o.image_height = render.height;
+  o.render = args.has("render");
+  o.quiet = args.has("quiet");
+  o.interrupt = &g_interrupt;
+  install_signal_handlers();
+  return run_batch(o);
+}
+
+int cmd_merge(const VerbSpec& spec, const ParsedArgs& args) {
+  if (!args.has("out")) return bad_input("apfsim merge: --out DIR is required");
+  return merge_batches(args.positional, args.get(spec, "out"), args.has("quiet"));
+}
+
 }  // namespace
 
 const std::vector<VerbSpec>& verbs() {
@@ -315,16 +380,41 @@ const std::vector<VerbSpec>& verbs() {
         kSet}},
       {"render", "RUN_DIR", "redraw a run's images from its log.csv and scenario.resolved.yaml", 1, 1,
        {kImageSize, kCamera}},
+      {"generate", "SCENARIO --out FILE.yaml [--seed S] [--set KEY=VALUE]...",
+       "write the scenario's concrete world (world.random generated) as an ordinary scenario file", 1, 1,
+       {{"seed", "S", "the scenario's seed", "set the scenario's top-level seed (drives world.random without its own seed)"},
+        {"out", "FILE.yaml", "", "output scenario file (required)"},
+        kSet}},
+      {"batch", "SCENARIO... --out DIR [--methods M,...] [--seeds A-B] [--jobs J] [--shard K/N] [--render] [--quiet]",
+       "run scenarios x methods x seeds in parallel into DIR/runs/, write DIR/results.csv, report.md, report.png", 1,
+       100000,
+       {{"out", "DIR", "", "batch directory (required); rerunning skips runs already complete"},
+        {"methods", "M,...", "modified,conventional,khatib", "comma-separated methods"},
+        {"seeds", "LIST", "1-10", "seeds, e.g. 1-200 or 1,5,10-20; each overrides the scenario's seed"},
+        {"jobs", "J", "all cores", "runs in parallel (threads)"},
+        {"shard", "K/N", "1/1", "run only the K-th of N contiguous slices of the job list (K from 1 to N)"},
+        kSet,
+        {"render", "", "", "also write each run's PNG images (off by default)"},
+        kImageSize,
+        {"quiet", "", "", "no progress line on stderr"}}},
+      {"merge", "DIR... --out DIR", "join batch directories (e.g. shards) into one: runs/, results.csv, report.md, report.png",
+       1, 100000,
+       {{"out", "DIR", "", "merged batch directory (required; may be one of the inputs)"},
+        {"quiet", "", "", "no summary line on stderr"}}},
   };
   return v;
 }
 
 int run_verb(const VerbSpec& spec, const ParsedArgs& args) {
+  install_signal_handlers();
   if (spec.name == "plan") return cmd_plan(spec, args);
   if (spec.name == "run") return cmd_run(spec, args);
   if (spec.name == "compare") return cmd_compare(spec, args);
   if (spec.name == "scan") return cmd_scan(spec, args);
   if (spec.name == "render") return cmd_render(spec, args);
+  if (spec.name == "generate") return cmd_generate(spec, args);
+  if (spec.name == "batch") return cmd_batch(spec, args);
+  if (spec.name == "merge") return cmd_merge(spec, args);
   return 2;
 }
 

@@ -136,3 +136,29 @@ TEST(Cli, ScanWritesPcdAndClusters) {
   EXPECT_NE(pcd.find("FIELDS x y z"), std::string::npos);
   EXPECT_EQ(run("scan " + test::source_path("scenarios/s1_wall.yaml") + " --at 5,0 --out " + dir).code, 2);
 }
+
+TEST(Cli, SaveCloudsWritesEveryScan) {
+  const std::string dir = fresh_dir("clouds");
+  const auto r = run("run " + test::source_path("scenarios/s1_wall.yaml") + " --out " + dir +
+                     " --no-render --save-clouds --set time_limit=1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/clouds")) n += e.path().extension() == ".pcd";
+  EXPECT_EQ(n, 11);  // scans at t = 0, 0.1, ..., 1.0 s at 10 Hz
+  EXPECT_TRUE(fs::exists(dir + "/clouds/scan_00000.pcd"));
+}
+
+TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) {
+  const std::string dir = fresh_dir("sigint");
+  // A long flight, interrupted after 4 s of wall time (the handlers are
+  // installed before loading, so an early signal still ends it cleanly).
+  const auto r = run("--version >/dev/null && timeout --preserve-status -s INT 4 " + std::string(APFSIM_EXE) +
+                     " run " + test::source_path("scenarios/s4_maze.yaml") + " --out " + dir +
+                     " --no-render --set time_limit=100000");
+  EXPECT_EQ(r.code, 0) << r.err;
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+  const std::string log = slurp(dir + "/log.csv");
+  EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 100);
+  EXPECT_FALSE(fs::exists(dir + "/summary.json.tmp"));
+}
