@@ -179,6 +179,8 @@ ContactInfo PhysicsWorld::contact() const {
   return info;
 }
 
+int PhysicsWorld::contact_manifolds() const { return impl_->dispatcher.getNumManifolds(); }
+
 const btCollisionWorld* PhysicsWorld::collision_world() const { return &impl_->world; }
 const btCollisionObject* PhysicsWorld::vehicle_object() const { return impl_->body.get(); }
 

@@ -51,6 +51,9 @@ class PhysicsWorld {
 
   // Contact between the vehicle and anything, as of the last step.
   ContactInfo contact() const;
+  // Narrow-phase pairs Bullet keeps (diagnostics: static-static pairs must
+  // never appear).
+  int contact_manifolds() const;
 
   // Static world for ray casting (the LiDAR's Bullet back end). The vehicle
   // body is in it too, on its own collision group: filter it out.

@@ -40,3 +40,15 @@ TEST(PaperScenarios, S4MazeModifiedShouldAvoid) {
   EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
   EXPECT_FALSE(r.summary.collided);
 }
+
+TEST(PaperScenarios, S3CylindersConventionalShouldStallNotDiveIntoTheGround) {
+  // Regression: points of tall cylinders above the vehicle push it down and
+  // the ground is not a cluster; without the APF's altitude floor the
+  // conventional run ended in the ground after 6 s.
+  const auto s = test::load("scenarios/s3_cylinders.yaml");
+  const auto r = test::fly(s, app::Method::kConventional);
+  EXPECT_NE(r.summary.collision_obstacle, -1) << r.summary.message;
+  double z_min = 1e9;
+  for (const auto& row : r.log) z_min = std::min(z_min, row.p_W_m.z());
+  EXPECT_GT(z_min, s.apf.min_altitude_m - 0.3);
+}

@@ -132,3 +132,22 @@ TEST(Scenario, ErrorsNameTheKeyAndTheProblem) {
   EXPECT_NE(load_error(t + "sensor: {channels: 0}\n").find("sensor.channels: must be >= 1"), std::string::npos);
   EXPECT_NE(load_error(t + "time_limit: -5\n").find("time_limit: must be > 0"), std::string::npos);
 }
+
+TEST(Scenario, ResolvedYamlOfAMeshWorldLoadsFromAnotherDirectory) {
+  // Regression: mesh paths were written relative to the working directory,
+  // so a run directory's scenario.resolved.yaml could not find its meshes.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(APFSIM_SOURCE_DIR);
+  scenario::Scenario s;
+  const Status st = scenario::load_scenario("scenarios/s4_maze.yaml", {}, &s);
+  std::filesystem::current_path(cwd);
+  ASSERT_TRUE(st.ok()) << st.message;
+  const auto dir = std::filesystem::temp_directory_path() / "apfsim_resolved_elsewhere";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "scenario.resolved.yaml").string();
+  std::ofstream(path) << scenario::to_resolved_yaml(s, 100.0);
+  scenario::Scenario b;
+  const Status st2 = scenario::load_scenario(path, {}, &b);
+  ASSERT_TRUE(st2.ok()) << st2.message;
+  EXPECT_EQ(b.obstacles.size(), s.obstacles.size());
+}

@@ -76,3 +76,33 @@ TEST(Physics, DifferentialThrustYawsTheRightWay) {
   EXPECT_GT(phys.state().w_B_radps.z(), 0.05);
   EXPECT_NEAR(phys.state().w_B_radps.x(), 0.0, 1e-3);
 }
+
+TEST(Physics, StaticObstaclesRestingOnTheGroundMakeNoContactPairs) {
+  // Regression: obstacles were added in the default filter group, so a mesh
+  // or box touching the ground box was a permanent narrow-phase pair (GJK/EPA
+  // every step; the maze ran at 1x real time).
+  const auto m = kopterworx();
+  WorldGeometry w;
+  Shape box;
+  box.kind = Shape::Kind::kBox;
+  box.box_size_m = Vec3(2, 2, 2);
+  box.X_WS = Eigen::Translation3d(20, 0, 0.9) * Eigen::Isometry3d::Identity();  // sunk into the ground
+  w.obstacles.push_back(box);
+  Shape mesh;
+  mesh.kind = Shape::Kind::kMesh;
+  for (int i = 0; i < 8; ++i) mesh.mesh.vertices_m.emplace_back(i & 1 ? 1.f : -1.f, i & 2 ? 1.f : -1.f, i & 4 ? 1.f : -1.f);
+  for (const auto& t : {Eigen::Vector3i(0, 2, 3), Eigen::Vector3i(0, 3, 1), Eigen::Vector3i(4, 5, 7), Eigen::Vector3i(4, 7, 6)}) {
+    mesh.mesh.triangles.push_back(t);
+  }
+  mesh.X_WS = Eigen::Translation3d(-20, 0, 0.5) * Eigen::Isometry3d::Identity();
+  w.obstacles.push_back(mesh);
+  sim::PhysicsWorld phys(m, w, {});
+  phys.reset(Vec3(0, 0, 5), 0.0);
+  const std::vector<double> hover(4, phys.hover_thrust_per_rotor_N());
+  for (int i = 0; i < 50; ++i) {
+    phys.set_rotor_commands(hover);
+    phys.step();
+  }
+  EXPECT_EQ(phys.contact_manifolds(), 0);
+  EXPECT_FALSE(phys.contact().in_contact);
+}
