@@ -91,27 +91,21 @@ bool read_series(const std::string& path, RunSeries* out, std::string* error) {
   return true;
 }
 
-std::string read_status(const std::string& summary_path) {
+// A string field of a summary.json written by summary_json ("?" if absent).
+std::string read_summary_field(const std::string& summary_path, const std::string& key) {
   std::ifstream in(summary_path);
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string t = ss.str();
-  const auto k = t.find("\"status\": \"");
-  if (k == std::string::npos) return "unknown";
-  const auto b = k + 11;
+  const std::string tag = "\"" + key + "\": \"";
+  const auto k = t.find(tag);
+  if (k == std::string::npos) return "?";
+  const auto b = k + tag.size();
   return t.substr(b, t.find('"', b) - b);
 }
 
-std::string read_method(const std::string& summary_path) {
-  std::ifstream in(summary_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string t = ss.str();
-  const auto k = t.find("\"method\": \"");
-  if (k == std::string::npos) return "?";
-  const auto b = k + 11;
-  return t.substr(b, t.find('"', b) - b);
-}
+std::string read_status(const std::string& summary_path) { return read_summary_field(summary_path, "status"); }
+std::string read_method(const std::string& summary_path) { return read_summary_field(summary_path, "method"); }
 
 Eigen::Isometry3d pose_of(const Vec3& p, const Vec3& rpy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
