@@ -1,7 +1,7 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp sensing.cpp)
+  batch.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp sensing.cpp)
 target_link_libraries(apfsim_app PUBLIC
   apfsim_scenario apfsim_planning apfsim_control apfsim_perception apfsim_lidar apfsim_sim apfsim_render)
 target_compile_options(apfsim_app PRIVATE ${APFSIM_WARNINGS})

@@ -345,7 +345,6 @@ int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   o.render = args.has("render");
   o.quiet = args.has("quiet");
   o.interrupt = &g_interrupt;
-  install_signal_handlers();
   return run_batch(o);
 }
 

@@ -6,6 +6,7 @@ pkg_check_modules(APFSIM_CAIRO REQUIRED IMPORTED_TARGET cairo)
 pkg_check_modules(APFSIM_PNG REQUIRED IMPORTED_TARGET libpng)
 
 add_library(apfsim_render
+  bar_plot.cpp
   cairo_util.cpp
   camera.cpp
   gl_context_osmesa.cpp

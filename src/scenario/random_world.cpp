@@ -23,6 +23,10 @@ constexpr double kMaxCoordinate_m = 1e5;
 constexpr int kMaxCount = 10000;
 constexpr double kMaxGridCells = 16e6;
 constexpr int kDrawsPerObstacle = 200;
+constexpr double kMaxMazeEdges = 1e6;
+// Elementary tests (an obstacle draw against one protected point, a grid
+// cell visited) over all attempts: bounds the time a hostile file can take.
+constexpr double kMaxWork = 3e8;
 
 std::string fmt(double v) {
   if (std::isfinite(v) && std::floor(v) == v && std::abs(v) <= 9007199254740992.0) {
@@ -536,8 +540,19 @@ Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldConte
   std::vector<Footprint> fixed;
   for (const auto& o : ctx.fixed_obstacles) fixed.push_back(footprint_of(o));
 
+  double work = 0.0;
+  const std::string too_much = "generating and checking this world needs more than " + fmt(kMaxWork) +
+                               " elementary tests (obstacle draws x start and waypoints, plus path-check cells, over "
+                               "all attempts); use fewer obstacles, waypoints or attempts, or a coarser resolution";
   std::vector<MazeEdge> edges;
   if (spec.kind == "maze") {
+    const double nx = std::floor((spec.x_max_m - spec.x_min_m) / spec.cell_m + 1e-9);
+    const double ny = std::floor((spec.y_max_m - spec.y_min_m) / spec.cell_m + 1e-9);
+    if (nx * (ny + 1) + ny * (nx + 1) > kMaxMazeEdges) {
+      return error(key + ".cell", "the maze grid would have more than " + fmt(kMaxMazeEdges) +
+                                      " edges; use a larger cell or a smaller area");
+    }
+    work += (nx * (ny + 1) + ny * (nx + 1)) * static_cast<double>(points.size());
     for (const auto& e : maze_edges(spec)) {
       if (clear_of(footprint_of(maze_wall(spec, e, 1.0).shape), points, spec.clear_radius_m)) edges.push_back(e);
     }
@@ -569,6 +584,8 @@ Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldConte
       for (int k = 0; k < spec.count && placed; ++k) {
         placed = false;
         for (int d = 0; d < kDrawsPerObstacle && !placed; ++d) {
+          work += static_cast<double>(points.size());
+          if (work > kMaxWork) return error(key, too_much);
           const std::string kind = spec.kind == "mixed" ? kMixed[uniform_index(rng, 4)] : spec.kind;
           ObstacleSpec o = draw_obstacle(spec, kind, rng);
           const Footprint f = footprint_of(o.shape);
@@ -583,6 +600,12 @@ Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldConte
       ++placement_failures;
       continue;
     }
+    work += 2.0 * cells;  // the grid and the flood
+    for (const auto& f : fps) {
+      const double reach = (f.kind == Footprint::Kind::kCircle ? f.radius_m : f.half_m.norm()) + check.inflation_m;
+      work += std::min(cells, std::pow(2.0 * reach / spec.resolution_m + 1.0, 2));
+    }
+    if (work > kMaxWork) return error(key, too_much);
     if (path_exists(fps, check, points, &last_why)) {
       out->obstacles = std::move(obs);
       out->attempts = attempt + 1;

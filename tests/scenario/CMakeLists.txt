@@ -11,3 +11,9 @@ target_link_libraries(bad_input_tests PRIVATE apfsim_scenario GTest::gtest_main)
 target_compile_definitions(bad_input_tests PRIVATE APFSIM_BAD_INPUTS_DIR="${APFSIM_BAD_INPUTS_DIR}")
 target_compile_options(bad_input_tests PRIVATE ${APFSIM_WARNINGS})
 gtest_discover_tests(bad_input_tests)
+
+# world.random: generated worlds (determinism, clear radius, path check).
+add_executable(random_world_tests test_random_world.cpp)
+target_link_libraries(random_world_tests PRIVATE apfsim_scenario apfsim_sim GTest::gtest_main)
+target_compile_options(random_world_tests PRIVATE ${APFSIM_WARNINGS})
+gtest_discover_tests(random_world_tests)

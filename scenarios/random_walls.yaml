@@ -1,0 +1,39 @@
+name: random_walls
+description: >-
+  Generated walls for batch runs: 8 thin boxes (0.3 m thick, 3-8 m long,
+  4-8 m tall) with random centres over a 32 x 20 m area (x 8-40 m) and random
+  yaws, across a straight 60 m mission at 2 m altitude. The goal lies at
+  least 16 m past the walls, beyond the APF's influence distance d0 = 15 m.
+  The world comes from world.random and the seed (apfsim batch --seeds
+  overrides it), so every seed is a different world; each keeps 3 m clear
+  around start and goal and has a free path for the vehicle (radius + 0.5 m).
+  Paper Table I gains of scenario 1 (k_rt 153, k_rr 1720, v_max 2 m/s, d0
+  15 m, c_tolerance 1, F_threshold 0.2) and velocity_gain 10 as the paper
+  scenarios use.
+seed: 1
+uav:
+  start: [0, 0, 2]
+  start_yaw: 0.0
+  v_max: [2.0, 2.0, 2.0]
+  a_max: [1.0, 1.0, 1.0]
+mission:
+  waypoints: [[60, 0, 2]]
+  goal_tolerance: 0.5
+world:
+  ground: true
+  random:
+    kind: walls
+    count: 8
+    area: [8, -10, 40, 10]
+    length: [3, 8]
+    thickness: 0.3
+    height: [4, 8]
+apf:
+  k_rt: 153.0
+  k_rr: 1720.0
+  d0: 15.0
+  cluster_tolerance: 1.0
+  f_threshold: 0.2
+  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
+  # flies (README, "The APF supervisor").
+  velocity_gain: 10.0

@@ -1,0 +1,274 @@
+#include "render/bar_plot.hpp"
+
+#include "render/cairo_util.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+namespace apfsim::render {
+
+using detail::draw_text;
+using detail::HAlign;
+using detail::set_color;
+using detail::text_width;
+using detail::VAlign;
+
+namespace {
+
+// Sizes at 1600x1200, scaled like the other plots.
+struct BarStyle {
+  double k = 1.0;
+  double title_fs = 34, label_fs = 28, tick_fs = 23, legend_fs = 23, note_fs = 18;
+  double line = 1.0;
+};
+
+BarStyle make_bar_style(const PlotOptions& opt) {
+  BarStyle s;
+  const double fs = std::isfinite(opt.font_scale) && opt.font_scale > 0 ? opt.font_scale : 1.0;
+  s.k = std::max(0.15, std::min(opt.width / 1600.0, opt.height / 1200.0));
+  const double kf = s.k * fs;
+  s.title_fs = std::max(7.0, 34.0 * kf);
+  s.label_fs = std::max(6.0, 28.0 * kf);
+  s.tick_fs = std::max(6.0, 23.0 * kf);
+  s.legend_fs = std::max(6.0, 23.0 * kf);
+  s.note_fs = std::max(5.0, 18.0 * kf);
+  s.line = std::max(0.5, s.k);
+  return s;
+}
+
+Rgba bar_palette(std::size_t i) {
+  static const Rgba p[] = {{0.10f, 0.36f, 0.82f, 1.f}, {0.88f, 0.30f, 0.08f, 1.f}, {0.15f, 0.62f, 0.25f, 1.f},
+                           {0.58f, 0.25f, 0.72f, 1.f}, {0.05f, 0.65f, 0.70f, 1.f}, {0.75f, 0.55f, 0.05f, 1.f}};
+  return p[i % (sizeof(p) / sizeof(p[0]))];
+}
+
+std::string tick_text(double v, double step, bool percent) {
+  if (!percent) return format_tick(v, step);
+  return format_tick(100.0 * v, 100.0 * step) + "%";
+}
+
+Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Image* out, PlotFrame* frame_out) {
+  if (!out) return Status::Error(Status::Code::kInvalidInput, "bar plot: null output image");
+  if (opt.width <= 0 || opt.height <= 0 || opt.width > 16384 || opt.height > 16384) {
+    return Status::Error(Status::Code::kInvalidInput, "bar plot: image size must be in 1..16384, got " +
+                                                          std::to_string(opt.width) + "x" + std::to_string(opt.height));
+  }
+  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, opt.width, opt.height);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+    cairo_surface_destroy(surface);
+    return Status::Error(Status::Code::kInternal, "bar plot: cannot create cairo surface");
+  }
+  cairo_t* cr = cairo_create(surface);
+  struct Guard {
+    cairo_t* cr;
+    cairo_surface_t* s;
+    ~Guard() {
+      cairo_destroy(cr);
+      cairo_surface_destroy(s);
+    }
+  } guard{cr, surface};
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  const BarStyle st = make_bar_style(opt);
+
+  const std::size_t ng = std::max<std::size_t>(1, spec.groups.size());
+  std::size_t ns = spec.series.size();
+  for (const auto& g : spec.groups) ns = std::max(ns, g.values.size());
+  ns = std::max<std::size_t>(1, ns);
+
+  // Value range: zero and everything drawn.
+  double v0 = spec.y_min.value_or(0.0), v1 = -std::numeric_limits<double>::infinity();
+  for (const auto& g : spec.groups) {
+    for (std::size_t i = 0; i < g.values.size(); ++i) {
+      if (std::isfinite(g.values[i])) v1 = std::max(v1, g.values[i]);
+      if (i < g.hi.size() && std::isfinite(g.hi[i])) v1 = std::max(v1, g.hi[i]);
+    }
+  }
+  if (spec.y_max) v1 = *spec.y_max;
+  else v1 = std::isfinite(v1) ? v0 + 1.12 * (v1 - v0) : v0 + 1.0;
+  if (!(v1 > v0)) v1 = v0 + 1.0;
+
+  // Layout: title, legend row under it, plot area, group labels, axis label.
+  const bool has_title = !spec.title.empty();
+  const double legend_h = spec.series.empty() ? 0.0 : 1.8 * st.legend_fs;
+  std::vector<double> yt = nice_ticks(v0, v1, 8);
+  if (spec.percent) {  // a rate has no tick above 100%, even with headroom for the annotations
+    yt.erase(std::remove_if(yt.begin(), yt.end(), [](double v) { return v > 1.0 + 1e-9; }), yt.end());
+  }
+  double ylw = 0.0;
+  {
+    const double step = yt.size() >= 2 ? yt[1] - yt[0] : 1.0;
+    for (double v : yt) ylw = std::max(ylw, text_width(cr, tick_text(v, step, spec.percent), st.tick_fs));
+  }
+  PlotFrame f;
+  f.left_px = 12 * st.k + ylw + 0.7 * st.tick_fs + 1.9 * st.label_fs;
+  f.top_px = (has_title ? 2.4 * st.title_fs : 1.2 * st.title_fs) + legend_h;
+  const double right = std::max(28.0 * st.k, 0.02 * opt.width);
+  const double bottom = 12 * st.k + 2.2 * st.label_fs;
+  f.width_px = std::max(10.0, opt.width - f.left_px - right);
+  f.height_px = std::max(10.0, opt.height - f.top_px - bottom);
+  f.x_min = 0.0;
+  f.x_max = static_cast<double>(ng);
+  f.y_min = v0;
+  f.y_max = v1;
+  const double L = f.left_px, T = f.top_px, R = f.left_px + f.width_px, B = f.top_px + f.height_px;
+
+  // Title.
+  if (has_title) {
+    double fs = st.title_fs;
+    const double w = text_width(cr, spec.title, fs, true);
+    if (w > 0.96 * opt.width) fs *= 0.96 * opt.width / w;
+    cairo_set_source_rgb(cr, 0.08, 0.08, 0.1);
+    draw_text(cr, spec.title, 0.5 * opt.width, 1.15 * st.title_fs, fs, HAlign::kCenter, VAlign::kMiddle, true);
+  }
+
+  // Grid.
+  cairo_save(cr);
+  cairo_set_line_width(cr, st.line);
+  cairo_set_source_rgb(cr, 0.87, 0.88, 0.90);
+  for (double y : yt) {
+    const double py = f.to_pixel(Vec2(0, y)).y();
+    cairo_move_to(cr, L, py);
+    cairo_line_to(cr, R, py);
+  }
+  cairo_stroke(cr);
+  cairo_restore(cr);
+
+  // Bars, whiskers and annotations.
+  const double group_w = 0.8, bar_w = group_w / static_cast<double>(ns);
+  cairo_save(cr);
+  cairo_rectangle(cr, L, T, R - L, B - T);
+  cairo_clip(cr);
+  for (std::size_t g = 0; g < spec.groups.size(); ++g) {
+    const BarGroup& grp = spec.groups[g];
+    for (std::size_t i = 0; i < grp.values.size(); ++i) {
+      const double v = grp.values[i];
+      if (!std::isfinite(v)) continue;
+      const Rgba c = i < spec.colors.size() ? spec.colors[i] : bar_palette(i);
+      const double x0 = static_cast<double>(g) + 0.5 * (1.0 - group_w) + static_cast<double>(i) * bar_w;
+      const Vec2 a = f.to_pixel(Vec2(x0 + 0.06 * bar_w, std::max(v0, 0.0)));
+      const Vec2 b = f.to_pixel(Vec2(x0 + 0.94 * bar_w, v));
+      // At least a sliver, so that a zero still shows its colour.
+      const double h_px = std::max(2.0 * st.line, std::abs(a.y() - b.y()));
+      cairo_rectangle(cr, a.x(), std::max(a.y(), b.y()) - h_px, b.x() - a.x(), h_px);
+      set_color(cr, c, 0.85);
+      cairo_fill_preserve(cr);
+      set_color(cr, c);
+      cairo_set_line_width(cr, 1.2 * st.line);
+      cairo_stroke(cr);
+      const double xm = f.to_pixel(Vec2(x0 + 0.5 * bar_w, 0)).x();
+      double top_px = b.y();
+      if (i < grp.lo.size() && i < grp.hi.size() && std::isfinite(grp.lo[i]) && std::isfinite(grp.hi[i])) {
+        const double ylo = f.to_pixel(Vec2(0, grp.lo[i])).y(), yhi = f.to_pixel(Vec2(0, grp.hi[i])).y();
+        const double cap = 0.22 * (b.x() - a.x());
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+        cairo_set_line_width(cr, 2.2 * st.line);
+        cairo_move_to(cr, xm, ylo);
+        cairo_line_to(cr, xm, yhi);
+        cairo_move_to(cr, xm - cap, ylo);
+        cairo_line_to(cr, xm + cap, ylo);
+        cairo_move_to(cr, xm - cap, yhi);
+        cairo_line_to(cr, xm + cap, yhi);
+        cairo_stroke(cr);
+        top_px = std::min(top_px, yhi);
+      }
+      if (i < grp.annotations.size() && !grp.annotations[i].empty()) {
+        double fs = st.note_fs;
+        const double w = text_width(cr, grp.annotations[i], fs);
+        const double avail = 1.05 * (b.x() - a.x());
+        if (w > avail && w > 0) fs *= avail / w;
+        cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+        draw_text(cr, grp.annotations[i], xm, top_px - 0.35 * fs, fs, HAlign::kCenter, VAlign::kBottom);
+      }
+    }
+  }
+  cairo_restore(cr);
+
+  // Frame, ticks, labels.
+  cairo_save(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+  cairo_set_line_width(cr, 1.5 * st.line);
+  cairo_rectangle(cr, L, T, R - L, B - T);
+  cairo_stroke(cr);
+  const double tick = 10 * st.k;
+  const double ystep = yt.size() >= 2 ? yt[1] - yt[0] : 1.0;
+  for (double y : yt) {
+    const double py = f.to_pixel(Vec2(0, y)).y();
+    cairo_move_to(cr, L, py);
+    cairo_line_to(cr, L - tick, py);
+  }
+  cairo_stroke(cr);
+  for (double y : yt) {
+    const double py = f.to_pixel(Vec2(0, y)).y();
+    draw_text(cr, tick_text(y, ystep, spec.percent), L - tick - 0.35 * st.tick_fs, py, st.tick_fs, HAlign::kRight,
+              VAlign::kMiddle);
+  }
+  for (std::size_t g = 0; g < spec.groups.size(); ++g) {
+    const double px = f.to_pixel(Vec2(static_cast<double>(g) + 0.5, 0)).x();
+    double fs = st.label_fs;
+    const double w = text_width(cr, spec.groups[g].label, fs);
+    const double avail = 0.95 * f.width_px / static_cast<double>(ng);
+    if (w > avail && w > 0) fs *= avail / w;
+    draw_text(cr, spec.groups[g].label, px, B + tick + 0.3 * st.tick_fs, fs, HAlign::kCenter, VAlign::kTop);
+  }
+  draw_text(cr, spec.y_label, L - tick - 0.7 * st.tick_fs - ylw - 0.55 * st.label_fs, 0.5 * (T + B), st.label_fs,
+            HAlign::kCenter, VAlign::kMiddle, false, -0.5 * kPi);
+  cairo_restore(cr);
+
+  // Legend: one row of swatches, centred above the plot area.
+  if (!spec.series.empty()) {
+    const double sw = 1.6 * st.legend_fs, gap = 0.5 * st.legend_fs, sep = 1.6 * st.legend_fs;
+    double total = 0.0;
+    for (const auto& s : spec.series) total += sw + gap + text_width(cr, s, st.legend_fs) + sep;
+    total -= sep;
+    double x = 0.5 * (L + R) - 0.5 * total;
+    const double cy = T - 0.9 * st.legend_fs;
+    for (std::size_t i = 0; i < spec.series.size(); ++i) {
+      const Rgba c = i < spec.colors.size() ? spec.colors[i] : bar_palette(i);
+      cairo_rectangle(cr, x, cy - 0.45 * st.legend_fs, sw, 0.9 * st.legend_fs);
+      set_color(cr, c, 0.85);
+      cairo_fill_preserve(cr);
+      set_color(cr, c);
+      cairo_set_line_width(cr, 1.2 * st.line);
+      cairo_stroke(cr);
+      x += sw + gap;
+      cairo_set_source_rgb(cr, 0.1, 0.1, 0.12);
+      draw_text(cr, spec.series[i], x, cy, st.legend_fs, HAlign::kLeft, VAlign::kMiddle);
+      x += text_width(cr, spec.series[i], st.legend_fs) + sep;
+    }
+  }
+
+  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
+    return Status::Error(Status::Code::kInternal,
+                         std::string("bar plot: cairo error: ") + cairo_status_to_string(cairo_status(cr)));
+  }
+  cairo_surface_flush(surface);
+  Status s = detail::image_from_surface(surface, out);
+  if (!s.ok()) return s;
+  if (frame_out) *frame_out = f;
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status render_bar_plot(const BarPlotSpec& spec, const PlotOptions& opt, Image* out, PlotFrame* frame) {
+  try {
+    return render_bar_plot_impl(spec, opt, out, frame);
+  } catch (const std::exception& e) {
+    return Status::Error(Status::Code::kInternal, std::string("bar plot: ") + e.what());
+  }
+}
+
+Status write_bar_plot_png(const std::string& path, const BarPlotSpec& spec, const PlotOptions& opt,
+                          PlotFrame* frame) {
+  Image img;
+  Status s = render_bar_plot(spec, opt, &img, frame);
+  return s.ok() ? write_png(path, img) : s;
+}
+
+}  // namespace apfsim::render
