@@ -591,7 +591,7 @@ bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& ro
       g.values.push_back(static_cast<double>(c.success) / c.n);
       g.lo.push_back(w.lo);
       g.hi.push_back(w.hi);
-      g.annotations.push_back(num(100.0 * c.success / c.n, 0) + "% (n=" + std::to_string(c.n) + ")");
+      g.annotations.push_back(num(100.0 * c.success / c.n, 1) + "% (n=" + std::to_string(c.n) + ")");
     }
     spec.groups.push_back(std::move(g));
   }
