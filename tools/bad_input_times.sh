@@ -6,7 +6,7 @@
 #   tools/bad_input_times.sh [BUILD_DIR]     (default: build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exe="${1:-build}/src/app/apfsim"
+exe="${1:-build}/apfsim"
 [ -x "$exe" ] || { echo "bad_input_times.sh: no $exe (build first)" >&2; exit 2; }
 out=$(mktemp -d)
 worst=0; worst_file=""; fails=0

@@ -9,4 +9,6 @@ target_compile_options(apfsim_app PRIVATE ${APFSIM_WARNINGS})
 add_executable(apfsim main.cpp)
 target_link_libraries(apfsim PRIVATE apfsim_app)
 target_compile_definitions(apfsim PRIVATE APFSIM_VERSION="${PROJECT_VERSION}")
+# build/apfsim: the path tools/run.sh and the README use.
+set_target_properties(apfsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_compile_options(apfsim PRIVATE ${APFSIM_WARNINGS})
