@@ -329,8 +329,8 @@ void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::
       break;
     }
     case Mode::kPacket16: {
-      RTCRayHit16 p;
-      int valid[16];
+      alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
+      alignas(64) int valid[16];
       for (size_t base = 0; base < n; base += 16) {
         const size_t cnt = std::min<size_t>(16, n - base);
         for (size_t k = 0; k < 16; ++k) {
