@@ -6,7 +6,10 @@ target_compile_definitions(app_tests PRIVATE
   APFSIM_EXE="$<TARGET_FILE:apfsim>")
 target_compile_options(app_tests PRIVATE ${APFSIM_WARNINGS})
 add_dependencies(app_tests apfsim)
-gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+# Under APFSIM_SANITIZE the apfsim processes these tests start render
+# images: the same system-library suppressions as the render tests.
+gtest_discover_tests(app_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
+  ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/render/lsan.supp:print_suppressions=0")
 
 add_executable(bench_flight bench_flight.cpp)
 target_link_libraries(bench_flight PRIVATE apfsim_app benchmark::benchmark)
