@@ -150,10 +150,11 @@ TEST(Cli, SaveCloudsWritesEveryScan) {
 
 TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) {
   const std::string dir = fresh_dir("sigint");
-  // A long flight, interrupted after 4 s of wall time (the handlers are
+  // A flight that never ends by itself (the conventional APF stalls in
+  // front of the S1 wall), interrupted after 4 s of wall time (the handlers are
   // installed before loading, so an early signal still ends it cleanly).
   const auto r = run("--version >/dev/null && timeout --preserve-status -s INT 4 " + std::string(APFSIM_EXE) +
-                     " run " + test::source_path("scenarios/s4_maze.yaml") + " --out " + dir +
+                     " run " + test::source_path("scenarios/s1_wall.yaml") + " --method conventional --out " + dir +
                      " --no-render --set time_limit=100000");
   EXPECT_EQ(r.code, 0) << r.err;
   const std::string summary = slurp(dir + "/summary.json");
