@@ -146,11 +146,12 @@ void print_summary_line(const RunSummary& r, const std::string& dir) {
 // Runs one flight into dir; returns the exit code. `summary` receives the
 // summary JSON text.
 int run_one(const scenario::Scenario& s, Method method, const std::string& dir, bool save_clouds,
-            const RenderOptions& render, std::string* summary) {
+            const RenderOptions& render, std::string* summary, const FaultInjection& fault = {}) {
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
   RunOptions opts;
   opts.method = method;
+  opts.fault = fault;
   opts.interrupt = &g_interrupt;
   if (save_clouds) {
     if (!make_dirs(dir + "/clouds", &err)) return bad_input("apfsim: --out " + err);
@@ -181,8 +182,15 @@ int cmd_run(const VerbSpec& spec, const ParsedArgs& args) {
   }
   RenderOptions render;
   if (!render_options(args, spec, &render)) return 2;
+  FaultInjection fault;
+  if (args.has("inject-fault")) {
+    std::string err;
+    if (!parse_fault(args.get(spec, "inject-fault"), &fault, &err)) {
+      return bad_input("apfsim run: --inject-fault " + err);
+    }
+  }
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-" + method_name(m);
-  return run_one(s, m, dir, args.has("save-clouds"), render, nullptr);
+  return run_one(s, m, dir, args.has("save-clouds"), render, nullptr, fault);
 }
 
 int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
@@ -367,7 +375,10 @@ const std::vector<VerbSpec>& verbs() {
         {"save-clouds", "", "", "write every LiDAR scan as DIR/clouds/scan_NNNNN.pcd"},
         kNoRender,
         kImageSize,
-        kCamera}},
+        kCamera,
+        {"inject-fault", "KIND@T", "",
+         "testing aid: put a NaN into the vehicle state, the MPC reference or the attitude loop "
+         "(KIND = state | reference | attitude) at T s; the run must end `diverged`"}}},
       {"compare", "SCENARIO --out DIR",
        "run modified and conventional APF into DIR/modified and DIR/conventional, write DIR/compare.json", 1, 1,
        {{"out", "DIR", "runs/<name>-compare", "output directory"}, kSet, kNoRender, kImageSize, kCamera}},

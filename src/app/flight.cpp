@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace apfsim::app {
@@ -20,6 +21,33 @@ bool parse_method(const std::string& s, Method* out) {
   else if (s == "conventional") *out = Method::kConventional;
   else if (s == "khatib") *out = Method::kKhatib;
   else return false;
+  return true;
+}
+
+bool parse_fault(const std::string& text, FaultInjection* out, std::string* err) {
+  const size_t at = text.find('@');
+  const std::string kind = text.substr(0, at);
+  FaultInjection f;
+  if (kind == "state") f.kind = FaultInjection::Kind::kVehicleState;
+  else if (kind == "reference") f.kind = FaultInjection::Kind::kReference;
+  else if (kind == "attitude") f.kind = FaultInjection::Kind::kAttitude;
+  else {
+    *err = "'" + text + "': the kind must be state, reference or attitude (KIND@SECONDS)";
+    return false;
+  }
+  if (at == std::string::npos) {
+    *err = "'" + text + "': missing @SECONDS (KIND@SECONDS, e.g. state@2.5)";
+    return false;
+  }
+  const std::string num = text.substr(at + 1);
+  char* end = nullptr;
+  const double t = num.empty() ? std::nan("") : std::strtod(num.c_str(), &end);
+  if (num.empty() || end != num.c_str() + num.size() || !std::isfinite(t) || t < 0.0) {
+    *err = "'" + text + "': the time must be a finite number of seconds >= 0";
+    return false;
+  }
+  f.at_s = t;
+  *out = f;
   return true;
 }
 
@@ -170,8 +198,14 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
   sum.status = "timeout";
 
+  using Fault = FaultInjection::Kind;
+  bool fault_pending = options.fault.kind != Fault::kNone;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
   for (long k = 0; k <= max_ticks; ++k) {
     const double t = k * dt_c;
+    const bool fault_now = fault_pending && t >= options.fault.at_s - 1e-9;
+    if (fault_now) fault_pending = false;
     const VehicleState x = physics.state();
     if (!finite_state(x)) {
       sum.status = "diverged";
@@ -232,6 +266,9 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     } else {
       stack.set_trajectory_reference(&traj, t);
     }
+    if (fault_now && options.fault.kind == Fault::kReference) {
+      stack.set_velocity_reference(Vec3(kNaN, 0.0, 0.0));
+    }
     was_active = active;
 
     // MPC tick (100 Hz) and the PID cascade over the physics substeps.
@@ -270,9 +307,10 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     out->log.push_back(row);
     sum.sim_time_s = t;
 
-    if (!sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
+    if (mpc_status.code == Status::Code::kNonFinite || !sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
       sum.status = "diverged";
-      sum.message = "non-finite setpoint at t = " + std::to_string(t) + " s: " + mpc_status.message;
+      sum.message = "non-finite setpoint at t = " + std::to_string(t) + " s: " +
+                    (mpc_status.ok() ? std::string("mpc: non-finite output") : mpc_status.message);
       break;
     }
     if ((x.p_W_m - goal).norm() <= s.mission.goal_tolerance_m) {
@@ -288,9 +326,26 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     }
     if (k == max_ticks) break;
 
-    bool collided = false;
+    if (fault_now && options.fault.kind == Fault::kVehicleState) {
+      physics.set_velocity(Vec3(kNaN, kNaN, kNaN), x.w_B_radps);
+    }
+    bool collided = false, attitude_diverged = false;
     for (int i = 0; i < substeps; ++i) {
-      stack.tick_attitude(physics.state(), physics.dt_s());
+      VehicleState xi = physics.state();
+      if (fault_now && i == 0 && options.fault.kind == Fault::kAttitude) xi.w_B_radps.x() = kNaN;
+      const Status att = stack.tick_attitude(xi, physics.dt_s());
+      if (att.code == Status::Code::kNonFinite && finite_state(xi)) {
+        // A finite state in, a non-finite demand out: the controller itself.
+        sum.message = "non-finite attitude control at t = " + std::to_string(physics.time_s()) + " s: " + att.message;
+        attitude_diverged = true;
+        break;
+      }
+      if (!finite_state(xi)) {
+        sum.message = "non-finite vehicle state at t = " + std::to_string(physics.time_s()) + " s (attitude loop: " +
+                      att.message + ")";
+        attitude_diverged = true;
+        break;
+      }
       physics.set_rotor_commands(stack.rotor_commands_N());
       physics.step();
       const sim::ContactInfo ci = physics.contact();
@@ -299,6 +354,11 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
         sum.collision_obstacle = ci.obstacle_index;
         break;
       }
+    }
+    if (attitude_diverged) {
+      sum.status = "diverged";
+      sum.sim_time_s = physics.time_s();
+      break;
     }
     if (collided) {
       sum.status = "collision";

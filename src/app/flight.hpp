@@ -66,12 +66,27 @@ struct RunResult {
   double resolved_time_limit_s = 0;
 };
 
+// Fault injection, for robustness tests (`apfsim run --inject-fault KIND@T`).
+// At the first control tick at or after at_s a NaN is put into
+//   kVehicleState: the simulated body's velocity (a physics blow-up),
+//   kReference:    the MPC's reference (a planner or APF producing NaN),
+//   kAttitude:     the body rates the attitude loop is given (a bad estimate).
+// The run must then end with status `diverged`, its outputs written.
+struct FaultInjection {
+  enum class Kind { kNone, kVehicleState, kReference, kAttitude };
+  Kind kind = Kind::kNone;
+  double at_s = 0.0;
+};
+// "state@2.5" -> {kVehicleState, 2.5}; false (with *err set) on a bad text.
+bool parse_fault(const std::string& text, FaultInjection* out, std::string* err);
+
 struct RunOptions {
   Method method = Method::kModified;
   // Called with every scan's cloud (world frame) when set (--save-clouds).
   std::function<void(int scan_index, double t_s, const std::vector<Eigen::Vector3f>&)> on_cloud;
   // Set from a signal handler: the run ends with status `interrupted`.
   const std::atomic<bool>* interrupt = nullptr;
+  FaultInjection fault;
 };
 
 // Plans the trajectory of the scenario (start + waypoints) with TOPP-RA.

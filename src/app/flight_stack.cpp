@@ -52,8 +52,8 @@ Status FlightStack::tick_mpc(const VehicleState& state) {
   return st.ok() ? sp : st;
 }
 
-void FlightStack::tick_attitude(const VehicleState& state, double dt_s) {
-  pid_.update_attitude(state, dt_s, &mix_);
+Status FlightStack::tick_attitude(const VehicleState& state, double dt_s) {
+  return pid_.update_attitude(state, dt_s, &mix_);
 }
 
 }  // namespace apfsim::app

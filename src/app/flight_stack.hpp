@@ -26,8 +26,9 @@ class FlightStack {
 
   // One 100 Hz tick: MPC step, then the position loop on the new setpoint.
   Status tick_mpc(const VehicleState& state);
-  // One physics-rate tick of the attitude loop and the mixer.
-  void tick_attitude(const VehicleState& state, double dt_s);
+  // One physics-rate tick of the attitude loop and the mixer. A non-finite
+  // input gives Status::Code::kNonFinite (and finite, safe rotor commands).
+  Status tick_attitude(const VehicleState& state, double dt_s);
 
   const TrajectoryPoint& setpoint() const { return setpoint_; }
   const std::vector<double>& rotor_commands_N() const { return mix_.thrust_N; }

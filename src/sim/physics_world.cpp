@@ -112,6 +112,12 @@ void PhysicsWorld::reset(const Vec3& p_W_m, double yaw_rad) {
   time_s_ = 0.0;
 }
 
+void PhysicsWorld::set_velocity(const Vec3& v_W_mps, const Vec3& w_B_radps) {
+  auto& body = *impl_->body;
+  body.setLinearVelocity(bt(v_W_mps));
+  body.setAngularVelocity(body.getWorldTransform().getBasis() * bt(w_B_radps));
+}
+
 void PhysicsWorld::set_rotor_commands(const std::vector<double>& thrust_cmd_N) {
   for (size_t i = 0; i < cmd_N_.size() && i < thrust_cmd_N.size(); ++i) {
     const double c = thrust_cmd_N[i];

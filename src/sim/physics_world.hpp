@@ -37,6 +37,11 @@ class PhysicsWorld {
   // Vehicle at rest at p_W_m with yaw, level, rotors spinning at hover thrust.
   void reset(const Vec3& p_W_m, double yaw_rad);
 
+  // Overwrites the body's velocities (world-frame linear, body-frame
+  // angular). Values are passed through unchecked: the flight loop's fault
+  // injection uses it to give the physics a non-finite state.
+  void set_velocity(const Vec3& v_W_mps, const Vec3& w_B_radps);
+
   // Commanded thrust per rotor, N (clamped to [0, thrust_max]).
   void set_rotor_commands(const std::vector<double>& thrust_cmd_N);
 

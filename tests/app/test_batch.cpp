@@ -2,6 +2,7 @@
 // and the pieces (seed lists, shards, Wilson intervals, quantiles).
 #include "app/batch.hpp"
 #include "render/image.hpp"
+#include "cli_util.hpp"
 #include "test_util.hpp"
 
 #include <algorithm>
@@ -19,49 +20,10 @@ using namespace apfsim;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string err, out;
-};
-
-// One directory per test process (ctest runs the tests in parallel
-// processes), removed at the end.
-fs::path tmp_root() {
-  static const fs::path p = fs::temp_directory_path() / ("apfsim_batch_test_" + std::to_string(::getpid()));
-  fs::create_directories(p);
-  return p;
-}
-
-struct RemoveTmp : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(tmp_root(), ec);
-  }
-};
-const auto* const kRemoveTmp = ::testing::AddGlobalTestEnvironment(new RemoveTmp);
-
-Result run(const std::string& args) {
-  const fs::path tmp = tmp_root();
-  const std::string out = (tmp / "stdout.txt").string(), err = (tmp / "stderr.txt").string();
-  const std::string cmd = std::string(APFSIM_EXE) + " " + args + " >" + out + " 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream e(err), o(out);
-  std::stringstream se, so;
-  se << e.rdbuf();
-  so << o.rdbuf();
-  r.err = se.str();
-  r.out = so.str();
-  return r;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using Result = test::CliResult;
+using test::slurp;
+using test::tmp_root;
+Result run(const std::string& args) { return test::run_cli(args); }
 
 // A short mission (15 m) through a small generated forest, sensor on.
 const char* kScenario = R"(name: tiny_forest

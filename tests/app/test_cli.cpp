@@ -1,7 +1,9 @@
 // The apfsim executable: exit codes, outputs and their formats.
 #include "render/image.hpp"
+#include "cli_util.hpp"
 #include "test_util.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,41 +14,9 @@ using namespace apfsim;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string err;
-  std::string out;
-};
-
-Result run(const std::string& args) {
-  const fs::path tmp = fs::temp_directory_path() / "apfsim_cli_test";
-  fs::create_directories(tmp);
-  const std::string out = (tmp / "stdout.txt").string(), err = (tmp / "stderr.txt").string();
-  const std::string cmd = std::string(APFSIM_EXE) + " " + args + " >" + out + " 2>" + err;
-  const int rc = std::system(cmd.c_str());
-  Result r;
-  r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  std::ifstream e(err), o(out);
-  std::stringstream se, so;
-  se << e.rdbuf();
-  so << o.rdbuf();
-  r.err = se.str();
-  r.out = so.str();
-  return r;
-}
-
-std::string fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "apfsim_cli_test" / name;
-  fs::remove_all(d);
-  return d.string();
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::fresh_dir;
+using test::slurp;
+test::CliResult run(const std::string& args) { return test::run_cli(args); }
 
 }  // namespace
 
@@ -60,7 +30,7 @@ TEST(Cli, VersionAndHelp) {
 
 TEST(Cli, BadInputExitsTwoWithOneLineAndNoRunDirectory) {
   const std::string dir = fresh_dir("bad");
-  const std::string bad = (fs::temp_directory_path() / "apfsim_cli_test" / "bad.yaml").string();
+  const std::string bad = (test::tmp_root() / "bad.yaml").string();
   std::ofstream(bad) << "name: bad\nuav: {start: [0, 0, 2], v_max: [2, 2], a_max: [1, 1, 1]}\nmission: {waypoints: [[5, 0, 2]]}\n";
   const auto r = run("run " + bad + " --out " + dir);
   EXPECT_EQ(r.code, 2);
@@ -111,6 +81,34 @@ TEST(Cli, RunWritesSummaryLogResolvedScenarioAndImages) {
   ASSERT_EQ(run("run " + dir + "/scenario.resolved.yaml --out " + dir2 + " --no-render").code, 0);
   EXPECT_EQ(slurp(dir2 + "/log.csv"), log);
   EXPECT_FALSE(fs::exists(dir2 + "/xy.png"));
+}
+
+TEST(Cli, InjectedFaultEndsDivergedWithEveryOutputWritten) {
+  const std::string dir = fresh_dir("fault");
+  const auto r = run("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +
+                     " --image-size 320x240 --inject-fault reference@2");
+  ASSERT_EQ(r.code, 0) << r.err;  // a diverged flight is a result, not an error
+  EXPECT_NE(r.out.find(": diverged after 2.00 s"), std::string::npos) << r.out;
+  const std::string summary = slurp(dir + "/summary.json");
+  EXPECT_NE(summary.find("\"status\": \"diverged\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("non-finite setpoint at t = 2.0"), std::string::npos) << summary;
+  const std::string log = slurp(dir + "/log.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1 + 201);  // header + 0.00 .. 2.00 s
+  for (const char* png : {"scene.png", "xy.png", "forces.png"}) {
+    render::Image img;
+    EXPECT_TRUE(render::read_png(dir + "/" + png, &img).ok()) << png;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/summary.json.tmp"));
+  // The diverged run's log (with its non-finite last setpoint) redraws.
+  EXPECT_EQ(run("render " + dir + " --image-size 320x240").code, 0);
+  // A bad fault text is bad input.
+  const std::string bad_dir = fresh_dir("fault_bad");
+  const auto b = run("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + bad_dir +
+                     " --inject-fault motor@1");
+  EXPECT_EQ(b.code, 2);
+  EXPECT_EQ(std::count(b.err.begin(), b.err.end(), '\n'), 1) << b.err;
+  EXPECT_NE(b.err.find("--inject-fault 'motor@1'"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(bad_dir));
 }
 
 TEST(Cli, PlanWritesTheTrajectoryCsv) {

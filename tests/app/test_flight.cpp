@@ -93,3 +93,55 @@ TEST(Flight, KhatibFliesTheFieldAloneToTheGoal) {
   EXPECT_EQ(r.summary.status, "reached_goal");
   EXPECT_GT(r.summary.apf_active_s, 0.0);  // the field flies the whole way
 }
+
+// Fault injection: a NaN put into the state, the MPC reference or the
+// attitude loop ends the run as `diverged`, at the tick it was put in,
+// with a message, a finite log up to that tick and no other status.
+TEST(Flight, InjectedNonFiniteValuesEndTheRunAsDiverged) {
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml");
+  struct Case {
+    app::FaultInjection::Kind kind;
+    const char* message;
+  };
+  for (const Case& c : {Case{app::FaultInjection::Kind::kVehicleState, "non-finite vehicle state"},
+                        Case{app::FaultInjection::Kind::kReference, "non-finite setpoint"},
+                        Case{app::FaultInjection::Kind::kAttitude, "non-finite vehicle state"}}) {
+    app::RunOptions o;
+    o.fault.kind = c.kind;
+    o.fault.at_s = 3.0;
+    app::RunResult r;
+    ASSERT_TRUE(app::run_flight(s, o, &r).ok());
+    SCOPED_TRACE(static_cast<int>(c.kind));
+    EXPECT_EQ(r.summary.status, "diverged");
+    EXPECT_NE(r.summary.message.find(c.message), std::string::npos) << r.summary.message;
+    EXPECT_FALSE(r.summary.reached_goal);
+    EXPECT_FALSE(r.summary.collided);
+    EXPECT_NEAR(r.summary.sim_time_s, 3.0, 0.011);
+    ASSERT_FALSE(r.log.empty());
+    EXPECT_NEAR(r.log.back().t_s, 3.0, 0.011);
+    for (const auto& row : r.log) ASSERT_TRUE(row.p_W_m.allFinite() && row.v_W_mps.allFinite()) << row.t_s;
+    EXPECT_TRUE(std::isfinite(r.summary.path_length_m));
+    EXPECT_TRUE(std::isfinite(r.summary.final_distance_m));
+    EXPECT_TRUE(std::isfinite(r.summary.max_deviation_m));
+  }
+  // Without a fault the same scenario reaches its goal (the control case).
+  EXPECT_EQ(test::fly(s, app::Method::kModified).summary.status, "reached_goal");
+}
+
+TEST(Flight, ParseFaultAcceptsKindAtSecondsOnly) {
+  app::FaultInjection f;
+  std::string err;
+  ASSERT_TRUE(app::parse_fault("state@2.5", &f, &err)) << err;
+  EXPECT_EQ(f.kind, app::FaultInjection::Kind::kVehicleState);
+  EXPECT_DOUBLE_EQ(f.at_s, 2.5);
+  ASSERT_TRUE(app::parse_fault("reference@0", &f, &err));
+  EXPECT_EQ(f.kind, app::FaultInjection::Kind::kReference);
+  ASSERT_TRUE(app::parse_fault("attitude@10", &f, &err));
+  EXPECT_EQ(f.kind, app::FaultInjection::Kind::kAttitude);
+  for (const char* bad : {"", "state", "state@", "state@x", "state@-1", "state@nan", "state@inf", "motor@1",
+                          "state@1s", "@1"}) {
+    err.clear();
+    EXPECT_FALSE(app::parse_fault(bad, &f, &err)) << bad;
+    EXPECT_FALSE(err.empty()) << bad;
+  }
+}

@@ -290,7 +290,7 @@ TEST(MpcTracker, InvalidReferenceStopsVehicle) {
   EXPECT_EQ(m.step(short_ref, &sp).code, Status::Code::kInvalidInput);
   std::vector<Vec3> nan_ref(40, Vec3(std::nan(""), 0, 0));
   for (int k = 0; k < 800; ++k) {
-    EXPECT_EQ(m.step(nan_ref, &sp).code, Status::Code::kInvalidInput);
+    EXPECT_EQ(m.step(nan_ref, &sp).code, Status::Code::kNonFinite);
   }
   EXPECT_TRUE(sp.p_W_m.allFinite());
   EXPECT_LT(sp.v_W_mps.norm(), 1e-3);

@@ -350,20 +350,22 @@ Status MpcTracker::step(const std::vector<Vec3>& ref_p_W_m, const std::vector<Ve
   Status input_status = Status::Ok();
   const std::vector<Vec3>* ref = &ref_p_W_m;
   bool with_velocity = !ref_v_W_mps.empty();
-  bool valid = static_cast<int>(ref_p_W_m.size()) == N_ &&
-               (!with_velocity || static_cast<int>(ref_v_W_mps.size()) == N_);
-  if (valid) {
-    for (int i = 0; i < N_ && valid; ++i) {
-      valid = ref_p_W_m[i].allFinite() && (!with_velocity || ref_v_W_mps[i].allFinite());
+  const bool sized = static_cast<int>(ref_p_W_m.size()) == N_ &&
+                    (!with_velocity || static_cast<int>(ref_v_W_mps.size()) == N_);
+  bool finite = true;
+  if (sized) {
+    for (int i = 0; i < N_ && finite; ++i) {
+      finite = ref_p_W_m[i].allFinite() && (!with_velocity || ref_v_W_mps[i].allFinite());
     }
   }
-  if (!valid) {
+  if (!sized || !finite) {
     // Stop around the current position.
     std::fill(hold_ref_.begin(), hold_ref_.end(), state_.p_W_m);
     ref = &hold_ref_;
     with_velocity = false;
-    input_status = Status::Error(Status::Code::kInvalidInput,
-                                 "mpc: reference must have `horizon` finite samples");
+    input_status = sized ? Status::Error(Status::Code::kNonFinite, "mpc: non-finite reference sample")
+                         : Status::Error(Status::Code::kInvalidInput,
+                                         "mpc: reference must have `horizon` samples");
   }
 
   Status status = Status::Ok();
