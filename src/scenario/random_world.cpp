@@ -1,5 +1,5 @@
 #include "scenario/random_world.hpp"
-#include "scenario/text_util.hpp"
+#include "scenario/yaml_section.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -16,9 +16,6 @@ namespace apfsim::scenario {
 
 namespace {
 
-struct RandomWorldError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 constexpr double kMaxCoordinate_m = 1e5;
 constexpr int kMaxCount = 10000;
@@ -29,142 +26,10 @@ constexpr double kMaxMazeEdges = 1e6;
 // cell visited) over all attempts: bounds the time a hostile file can take.
 constexpr double kMaxWork = 3e8;
 
-std::string fmt(double v) {
-  if (std::isfinite(v) && std::floor(v) == v && std::abs(v) <= 9007199254740992.0) {
-    return std::to_string(static_cast<std::int64_t>(v));
-  }
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
-}
-
-// A value from the file in a one-line message.
-std::string shown(const std::string& s) {
-  std::string out;
-  for (const char c : s.substr(0, 80)) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? '?' : c;
-  if (s.size() > 80) out += "...";
-  return out;
-}
-
-using text::edit_distance;
-
-std::string got(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Sequence: return ", got a list";
-    case YAML::NodeType::Map: return ", got a mapping";
-    case YAML::NodeType::Null: return ", got nothing";
-    case YAML::NodeType::Scalar: return ", got '" + shown(n.Scalar()) + "'";
-    default: return "";
-  }
-}
-
-// The `world.random` mapping, read with the loader's checks: types, finite
-// numbers, ranges, and no keys beyond those known.
-class Reader {
- public:
-  Reader(std::string file, std::string path, const YAML::Node& node)
-      : file_(std::move(file)), path_(std::move(path)), node_(node) {
-    if (!node_.IsMap()) fail(path_, "expected a mapping (kind, count, area, ...)" + got(node_));
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw RandomWorldError(file_ + ": " + key + ": " + what);
-  }
-  std::string key(const std::string& k) const { return path_ + "." + k; }
-
-  bool has(const std::string& k) {
-    known_.insert(k);
-    return static_cast<bool>(node_[k]) && !node_[k].IsNull();
-  }
-
-  double check_number(const std::string& where, const YAML::Node& n, double lo, double hi, bool lo_open) const {
-    if (!n.IsScalar()) fail(where, "expected a number" + got(n));
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(n, v)) fail(where, "expected a number, got '" + shown(n.Scalar()) + "'");
-    if (!std::isfinite(v)) fail(where, "must be a finite number, got " + shown(n.Scalar()));
-    if (lo_open ? !(v > lo) : !(v >= lo)) {
-      fail(where, "must be " + std::string(lo_open ? "> " : ">= ") + fmt(lo) + ", got " + shown(n.Scalar()));
-    }
-    if (!(v <= hi)) fail(where, "must be <= " + fmt(hi) + ", got " + shown(n.Scalar()));
-    return v;
-  }
-
-  double number(const std::string& k, double def, double lo, double hi, bool lo_open) {
-    if (!has(k)) return def;
-    return check_number(key(k), node_[k], lo, hi, lo_open);
-  }
-
-  std::int64_t integer(const std::string& k, std::int64_t def, std::int64_t lo, std::int64_t hi, bool required) {
-    if (!has(k)) {
-      if (required) fail(key(k), "required key missing");
-      return def;
-    }
-    const double v = check_number(key(k), node_[k], static_cast<double>(lo), static_cast<double>(hi), false);
-    if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + shown(node_[k].Scalar()));
-    return static_cast<std::int64_t>(v);
-  }
-
-  std::vector<double> list(const std::string& k, size_t n, const std::string& what, double lo, double hi,
-                           bool lo_open) {
-    const YAML::Node v = node_[k];
-    if (!v.IsSequence()) fail(key(k), "expected " + what + got(v));
-    if (v.size() != n) fail(key(k), "expected " + what + ", got " + std::to_string(v.size()) + " numbers");
-    std::vector<double> out;
-    for (size_t i = 0; i < n; ++i) {
-      out.push_back(check_number(key(k) + "[" + std::to_string(i) + "]", v[i], lo, hi, lo_open));
-    }
-    return out;
-  }
-
-  // [min, max] with lo < min <= max <= hi.
-  void range(const std::string& k, double* mn, double* mx, double lo, double hi) {
-    if (!has(k)) return;
-    const auto v = list(k, 2, "[min, max]", lo, hi, true);
-    if (v[1] < v[0]) fail(key(k), "max " + fmt(v[1]) + " is below min " + fmt(v[0]));
-    *mn = v[0];
-    *mx = v[1];
-  }
-
-  std::string choice(const std::string& k, const std::vector<std::string>& options) {
-    if (!has(k)) fail(key(k), "required key missing");
-    const YAML::Node n = node_[k];
-    std::string all;
-    for (const auto& o : options) all += (all.empty() ? "" : " | ") + o;
-    if (!n.IsScalar()) fail(key(k), "expected one of " + all + got(n));
-    const std::string v = n.Scalar();
-    if (std::find(options.begin(), options.end(), v) == options.end()) {
-      fail(key(k), "expected one of " + all + ", got '" + shown(v) + "'");
-    }
-    return v;
-  }
-
-  void finish() const {
-    for (const auto& kv : node_) {
-      if (!kv.first.IsScalar()) fail(path_, "keys must be plain strings");
-      const std::string k = kv.first.Scalar();
-      if (known_.count(k)) continue;
-      std::string best;
-      size_t best_d = 1000;
-      for (const auto& cand : known_) {
-        const size_t d = edit_distance(k, cand);
-        if (d < best_d) {
-          best_d = d;
-          best = cand;
-        }
-      }
-      std::string msg = "unknown key";
-      if (!best.empty() && best_d <= std::max<size_t>(2, k.size() / 3)) msg += " (did you mean '" + best + "'?)";
-      fail(key(shown(k)), msg);
-    }
-  }
-
-  YAML::Node node(const std::string& k) { return node_[k]; }
-
- private:
-  std::string file_, path_;
-  YAML::Node node_;
-  std::set<std::string> known_;
-};
+using detail::fmt;
+// world.random is read with the loader's checks (yaml_section.hpp).
+using Reader = detail::Section;
+using RandomWorldError = detail::ReadError;
 
 // Values on a 1e-6 grid: printed with 15 significant digits (the resolved
 // YAML) they read back as the identical double, so a resolved scenario
@@ -462,7 +327,7 @@ Status parse_random_world(const YAML::Node& node, const std::string& file, const
                           RandomWorldSpec* out) {
   try {
     *out = RandomWorldSpec{};
-    Reader r(file, key, node);
+    Reader r(file, key, node, "a mapping (kind, count, area, ...)");
     RandomWorldSpec& s = *out;
     s.kind = r.choice("kind", {"forest", "walls", "maze", "mixed"});
     s.count = static_cast<int>(r.integer("count", 0, 1, kMaxCount, true));

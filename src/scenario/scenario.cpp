@@ -1,6 +1,6 @@
 #include "scenario/scenario.hpp"
-#include "scenario/text_util.hpp"
 #include "scenario/random_world.hpp"
+#include "scenario/yaml_section.hpp"
 
 #include "sim/clearance.hpp"
 #include "sim/mesh_loader.hpp"
@@ -33,52 +33,14 @@ namespace fs = std::filesystem;
 namespace {
 
 // Thrown inside the loader only; load_scenario turns it into a Status.
-struct LoadError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using LoadError = detail::ReadError;
+using detail::fmt;
+using detail::got;
+using detail::Section;
+using detail::shown;
 
 constexpr double kMaxCoordinate_m = 1e5;  // 100 km: beyond this float physics breaks down
 
-using text::edit_distance;
-
-std::string fmt(double v) {
-  if (std::isfinite(v) && std::floor(v) == v && std::abs(v) <= 9007199254740992.0) {
-    return std::to_string(static_cast<std::int64_t>(v));  // whole numbers exactly, never 9.00719925474e+15
-  }
-  std::ostringstream os;
-  os << std::setprecision(12) << v;
-  return os.str();
-}
-
-// A value from the file as shown in a message: control characters escaped
-// (messages are one line), long values cut at a UTF-8 boundary.
-std::string shown(const std::string& s, size_t max_bytes = 80) {
-  std::string out;
-  const size_t n = std::min(s.size(), max_bytes);
-  size_t cut = n;
-  if (n < s.size()) {
-    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // not mid-character
-  }
-  for (size_t i = 0; i < cut; ++i) {
-    const unsigned char c = static_cast<unsigned char>(s[i]);
-    if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c < 0x20 || c == 0x7f) {
-      static const char* hex = "0123456789abcdef";
-      out += "\\x";
-      out += hex[c >> 4];
-      out += hex[c & 15];
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  if (cut < s.size()) out += "...";
-  return out;
-}
 
 std::string line_of(const std::string& text, size_t offset) {
   return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
@@ -331,156 +293,6 @@ YAML::Node parse_checked(const std::string& text, const std::string& file, const
 
 // A YAML mapping being read under a key path, with the checks every value
 // gets: type, finiteness, range, and no keys beyond those read.
-class Section {
- public:
-  Section(const std::string& file, const std::string& path, const YAML::Node& node)
-      : file_(file), path_(path), node_(node) {
-    if (!node_.IsMap()) fail(path_.empty() ? "" : path_, "expected a mapping" + got(node_));
-  }
-
-  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-    throw LoadError(file_ + ": " + (key.empty() ? std::string("(top level)") : key) + ": " + what);
-  }
-
-  std::string key(const std::string& k) const { return path_.empty() ? shown(k, 60) : path_ + "." + shown(k, 60); }
-
-  bool has(const std::string& k) {
-    known_.insert(k);
-    return static_cast<bool>(node_[k]) && !node_[k].IsNull();
-  }
-
-  YAML::Node raw(const std::string& k) {
-    known_.insert(k);
-    return node_[k];
-  }
-
-  Section section(const std::string& k, bool required = false) {
-    if (!has(k)) {
-      if (required) fail(key(k), "required section missing");
-      return Section(file_, key(k), YAML::Node(YAML::NodeType::Map));
-    }
-    return Section(file_, key(k), node_[k]);
-  }
-
-  std::string str(const std::string& k, const std::string& def, bool required = false) {
-    if (!has(k)) {
-      if (required) fail(key(k), "required key missing");
-      return def;
-    }
-    const YAML::Node n = node_[k];
-    if (!n.IsScalar()) fail(key(k), "expected a string" + got(n));
-    return n.Scalar();
-  }
-
-  std::string choice(const std::string& k, const std::string& def, const std::vector<std::string>& options) {
-    const std::string v = str(k, def);
-    if (std::find(options.begin(), options.end(), v) == options.end()) {
-      std::string all;
-      for (const auto& o : options) all += (all.empty() ? "" : " | ") + o;
-      fail(key(k), "expected one of " + all + ", got '" + shown(v) + "'");
-    }
-    return v;
-  }
-
-  bool boolean(const std::string& k, bool def) {
-    if (!has(k)) return def;
-    const YAML::Node n = node_[k];
-    bool v = false;
-    if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(key(k), "expected true or false" + got(n));
-    return v;
-  }
-
-  double number(const std::string& k, double def, double lo, double hi, bool lo_open = false,
-                bool required = false) {
-    if (!has(k)) {
-      if (required) fail(key(k), "required key missing");
-      return def;
-    }
-    return check_number(key(k), node_[k], lo, hi, lo_open);
-  }
-
-  std::int64_t integer(const std::string& k, std::int64_t def, std::int64_t lo, std::int64_t hi) {
-    if (!has(k)) return def;
-    const YAML::Node n = node_[k];
-    const double v = check_number(key(k), n, static_cast<double>(lo), static_cast<double>(hi), false);
-    if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + shown(n.Scalar()));
-    return static_cast<std::int64_t>(v);
-  }
-
-  Vec3 vec3(const std::string& k, const Vec3& def, double lo, double hi, bool lo_open = false,
-            bool required = false) {
-    if (!has(k)) {
-      if (required) fail(key(k), "required key missing");
-      return def;
-    }
-    return check_vec3(key(k), node_[k], lo, hi, lo_open);
-  }
-
-  double check_number(const std::string& where, const YAML::Node& n, double lo, double hi, bool lo_open) const {
-    if (!n.IsScalar()) fail(where, "expected a number" + got(n));
-    double v = 0.0;
-    const std::string& s = n.Scalar();
-    if (!YAML::convert<double>::decode(n, v)) fail(where, "expected a number, got '" + shown(s) + "'");
-    if (!std::isfinite(v)) fail(where, "must be a finite number, got " + shown(s));
-    if (lo_open ? !(v > lo) : !(v >= lo)) {
-      fail(where, "must be " + std::string(lo_open ? "> " : ">= ") + fmt(lo) + ", got " + shown(s));
-    }
-    if (!(v <= hi)) fail(where, "must be <= " + fmt(hi) + ", got " + shown(s));
-    return v;
-  }
-
-  Vec3 check_vec3(const std::string& where, const YAML::Node& n, double lo, double hi, bool lo_open) const {
-    if (!n.IsSequence()) fail(where, "expected a list of 3 numbers" + got(n));
-    if (n.size() != 3) fail(where, "expected 3 numbers, got " + std::to_string(n.size()));
-    Vec3 v;
-    for (int i = 0; i < 3; ++i) v[i] = check_number(where + "[" + std::to_string(i) + "]", n[i], lo, hi, lo_open);
-    return v;
-  }
-
-  // Every key present must have been read.
-  void finish() const {
-    for (const auto& kv : node_) {
-      if (!kv.first.IsScalar()) fail(path_, "keys must be plain strings");
-      const std::string k = kv.first.Scalar();
-      if (known_.count(k)) continue;
-      std::string best;
-      size_t best_d = 1000;
-      const size_t allowed = std::max<size_t>(2, k.size() / 3);
-      for (const auto& cand : known_) {
-        const size_t len_gap = k.size() > cand.size() ? k.size() - cand.size() : cand.size() - k.size();
-        if (len_gap > allowed) continue;  // the distance is at least the length difference
-        const size_t d = edit_distance(k, cand);
-        if (d < best_d) {
-          best_d = d;
-          best = cand;
-        }
-      }
-      if (k == "<<") fail(key(k), "YAML merge keys ('<<') are not supported; write the keys out");
-      std::string msg = "unknown key";
-      if (!best.empty() && best_d <= allowed) msg += " (did you mean '" + best + "'?)";
-      fail(key(k), msg);
-    }
-  }
-
-  static std::string got(const YAML::Node& n) {
-    switch (n.Type()) {
-      case YAML::NodeType::Sequence: return ", got a list";
-      case YAML::NodeType::Map: return ", got a mapping";
-      case YAML::NodeType::Null: return ", got nothing";
-      case YAML::NodeType::Scalar: return ", got '" + shown(n.Scalar()) + "'";
-      default: return "";
-    }
-  }
-
-  const std::string& file() const { return file_; }
-  const std::string& path() const { return path_; }
-
- private:
-  std::string file_;
-  std::string path_;
-  YAML::Node node_;
-  std::set<std::string> known_;
-};
 
 Eigen::Isometry3d pose_from(const Vec3& xyz, const Vec3& rpy) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -731,7 +543,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
   YAML::Node root = parse_checked(text, path, "", path + ": (file)", "not valid YAML");
   if (!root || root.IsNull()) throw LoadError(path + ": (file): empty, expected a scenario mapping");
   if (!root.IsMap()) {
-    throw LoadError(path + ": (top level): expected a mapping of scenario sections" + Section::got(root));
+    throw LoadError(path + ": (top level): expected a mapping of scenario sections" + got(root));
   }
   for (const auto& ov : overrides) apply_override(path, root, ov);
 
@@ -774,7 +586,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     const YAML::Node w = m.raw("waypoints");
     const std::string key = m.key("waypoints");
     if (!w) m.fail(key, "required key missing");
-    if (!w.IsSequence()) m.fail(key, "expected a list of [x, y, z] points" + Section::got(w));
+    if (!w.IsSequence()) m.fail(key, "expected a list of [x, y, z] points" + got(w));
     if (w.size() == 0) m.fail(key, "needs at least one waypoint (the goal)");
     if (w.size() > 10000) m.fail(key, "more than 10000 waypoints");
     for (size_t i = 0; i < w.size(); ++i) {
@@ -790,7 +602,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     const YAML::Node obs = w.raw("obstacles");
     if (obs && !obs.IsNull()) {
       const std::string key = w.key("obstacles");
-      if (!obs.IsSequence()) w.fail(key, "expected a list of obstacles" + Section::got(obs));
+      if (!obs.IsSequence()) w.fail(key, "expected a list of obstacles" + got(obs));
       if (obs.size() > 100000) w.fail(key, "more than 100000 obstacles");
       MeshCache meshes;
       size_t triangles = 0;
