@@ -131,18 +131,17 @@ Status close_canvas(Canvas* c, Image* out) {
   return detail::image_from_surface(c->surface, out);
 }
 
-struct Margins {
-  double left, right, top, bottom;
-};
-
-// Plot area margins: title on top, tick labels + axis label left and below.
-Margins make_margins(const Style& st, const PlotOptions& opt, double ytick_label_w, bool has_title) {
-  Margins m;
-  m.top = (has_title ? 2.4 * st.title_fs : 1.2 * st.title_fs);
-  m.bottom = 12 * st.k + 1.6 * st.tick_fs + 1.9 * st.label_fs;
-  m.left = 12 * st.k + ytick_label_w + 0.7 * st.tick_fs + 1.9 * st.label_fs;
-  m.right = std::max(28.0 * st.k, 0.02 * opt.width);
-  return m;
+// Places the plot area in the image, keeping f's data range: margins for
+// the title on top, and for the tick labels + axis label left and below.
+void place_plot_area(const Style& st, const PlotOptions& opt, double ytick_label_w, bool has_title, PlotFrame* f) {
+  const double top = (has_title ? 2.4 * st.title_fs : 1.2 * st.title_fs);
+  const double bottom = 12 * st.k + 1.6 * st.tick_fs + 1.9 * st.label_fs;
+  const double left = 12 * st.k + ytick_label_w + 0.7 * st.tick_fs + 1.9 * st.label_fs;
+  const double right = std::max(28.0 * st.k, 0.02 * opt.width);
+  f->left_px = left;
+  f->top_px = top;
+  f->width_px = std::max(10.0, opt.width - left - right);
+  f->height_px = std::max(10.0, opt.height - top - bottom);
 }
 
 double max_tick_label_width(cairo_t* cr, const std::vector<double>& ticks, const Style& st) {
@@ -488,11 +487,7 @@ Status render_xy_scene_impl(const XyScene& sc, const PlotOptions& opt, Image* ou
   std::vector<double> xt, yt;
   double ylw = 3.0 * st.tick_fs;
   for (int pass = 0; pass < 2; ++pass) {
-    const Margins m = make_margins(st, opt, ylw, !sc.title.empty());
-    f.left_px = m.left;
-    f.top_px = m.top;
-    f.width_px = std::max(10.0, opt.width - m.left - m.right);
-    f.height_px = std::max(10.0, opt.height - m.top - m.bottom);
+    place_plot_area(st, opt, ylw, !sc.title.empty(), &f);
     const double scale = std::min(f.width_px / (x1 - x0), f.height_px / (y1 - y0));
     const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
     f.x_min = cx - 0.5 * f.width_px / scale;
@@ -775,11 +770,7 @@ Status render_force_plot_impl(const ForcePlotSpec& spec, const PlotOptions& opt,
   std::vector<double> xt, yt;
   double ylw = 3.0 * st.tick_fs;
   for (int pass = 0; pass < 2; ++pass) {
-    const Margins m = make_margins(st, opt, ylw, !spec.title.empty());
-    f.left_px = m.left;
-    f.top_px = m.top;
-    f.width_px = std::max(10.0, opt.width - m.left - m.right);
-    f.height_px = std::max(10.0, opt.height - m.top - m.bottom);
+    place_plot_area(st, opt, ylw, !spec.title.empty(), &f);
     f.x_min = t0;
     f.x_max = t1;
     f.y_min = v0;
