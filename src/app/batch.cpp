@@ -656,6 +656,14 @@ int run_batch(const BatchOptions& o) {
       return bad("apfsim batch: " + path + ": name '" + s.name + "' is used by another scenario of the batch");
     }
     names.push_back(s.name);
+    if (o.log_rate_hz > 0.0) {
+      std::string e;
+      if (log_stride_for(o.log_rate_hz, s.sim.control_rate_hz, &e) == 0) {
+        char hz[32];
+        std::snprintf(hz, sizeof hz, "%g", o.log_rate_hz);
+        return bad("apfsim batch: --log-rate " + std::string(hz) + ": " + path + ": " + e);
+      }
+    }
   }
   const std::vector<BatchJob> all = batch_jobs(o.scenarios, names, o.methods, o.seeds);
   if (all.size() > kMaxJobs) return bad("apfsim batch: more than " + std::to_string(kMaxJobs) + " runs");
@@ -730,7 +738,9 @@ int run_batch(const BatchOptions& o) {
       if (ok) {
         std::unique_lock<std::mutex> l(render_mu, std::defer_lock);
         if (o.render) l.lock();
-        ok = write_run_outputs(dir, s, result, render, &e);
+        std::string stride_error;
+        const int stride = o.log_rate_hz > 0.0 ? log_stride_for(o.log_rate_hz, s.sim.control_rate_hz, &stride_error) : 1;
+        ok = write_run_outputs(dir, s, result, render, &e, std::max(1, stride));
       }
       BatchRow r;
       if (ok) ok = read_run_row(o.out_dir, job.run_dir, &r, &e);

@@ -81,6 +81,7 @@ struct BatchOptions {
   int shard_k = 1, shard_n = 1;
   bool render = false;         // images per run (serialized: one OSMesa context at a time)
   int image_width = 1600, image_height = 1200;
+  double log_rate_hz = 0.0;    // log.csv rows per second; 0: every control tick (checked per scenario)
   bool quiet = false;          // no progress line
   std::string out_dir;
   const std::atomic<bool>* interrupt = nullptr;  // SIGINT/SIGTERM: finish nothing new, keep what is complete

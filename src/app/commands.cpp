@@ -10,8 +10,10 @@
 #include "sim/lidar/pcd_writer.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -35,6 +37,30 @@ const OptionSpec kSet{"set", "KEY=VALUE", "", "override a scenario key, e.g. apf
 const OptionSpec kNoRender{"no-render", "", "", "skip the PNG images"};
 const OptionSpec kImageSize{"image-size", "WxH", "1600x1200", "size of the PNG images"};
 const OptionSpec kCamera{"camera", "EX,EY,EZ,TX,TY,TZ", "auto", "scene.png camera eye and target, m"};
+const OptionSpec kLogRate{"log-rate", "HZ", "the control rate",
+                          "log.csv rows per second: the control rate divided by a whole number (e.g. 10)"};
+
+// --log-rate HZ -> the stride for scenario s (1 when absent); false after
+// printing the one-line error.
+bool log_stride_option(const VerbSpec& spec, const ParsedArgs& args, const scenario::Scenario& s, int* stride) {
+  *stride = 1;
+  if (!args.has("log-rate")) return true;
+  const std::string verb = spec.name;
+  const std::string text = args.get(spec, "log-rate");
+  char* end = nullptr;
+  const double hz = std::strtod(text.c_str(), &end);
+  std::string err;
+  if (text.empty() || end != text.c_str() + text.size()) {
+    err = "expected a number of Hz";
+  } else {
+    *stride = log_stride_for(hz, s.sim.control_rate_hz, &err);
+  }
+  if (*stride == 0 || !err.empty()) {
+    std::cerr << "apfsim " << verb << ": --log-rate " << text << ": " << err << "\n";
+    return false;
+  }
+  return true;
+}
 
 int bad_input(const std::string& msg) {
   std::cerr << msg << "\n";
@@ -146,7 +172,8 @@ void print_summary_line(const RunSummary& r, const std::string& dir) {
 // Runs one flight into dir; returns the exit code. `summary` receives the
 // summary JSON text.
 int run_one(const scenario::Scenario& s, Method method, const std::string& dir, bool save_clouds,
-            const RenderOptions& render, std::string* summary, const FaultInjection& fault = {}) {
+            const RenderOptions& render, std::string* summary, const FaultInjection& fault = {},
+            int log_stride = 1) {
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
   RunOptions opts;
@@ -163,7 +190,7 @@ int run_one(const scenario::Scenario& s, Method method, const std::string& dir, 
   }
   RunResult result;
   if (Status st = run_flight(s, opts, &result); !st.ok()) return bad_input(st.message);
-  if (!write_run_outputs(dir, s, result, render, &err)) {
+  if (!write_run_outputs(dir, s, result, render, &err, log_stride)) {
     std::cerr << "apfsim: " << err << "\n";
     return 1;
   }
@@ -189,8 +216,10 @@ int cmd_run(const VerbSpec& spec, const ParsedArgs& args) {
       return bad_input("apfsim run: --inject-fault " + err);
     }
   }
+  int stride = 1;
+  if (!log_stride_option(spec, args, s, &stride)) return 2;
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-" + method_name(m);
-  return run_one(s, m, dir, args.has("save-clouds"), render, nullptr, fault);
+  return run_one(s, m, dir, args.has("save-clouds"), render, nullptr, fault, stride);
 }
 
 int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
@@ -198,10 +227,14 @@ int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
   if (!load(args.positional[0], args, &s)) return 2;
   RenderOptions render;
   if (!render_options(args, spec, &render)) return 2;
+  int stride = 1;
+  if (!log_stride_option(spec, args, s, &stride)) return 2;
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-compare";
   std::string js_mod, js_conv;
-  if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod); rc != 0) return rc;
-  if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv); rc != 0) return rc;
+  if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod, {}, stride); rc != 0) return rc;
+  if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv, {}, stride); rc != 0) {
+    return rc;
+  }
   JsonWriter j;
   j.begin_object();
   j.key("scenario").value(s.name);
@@ -351,6 +384,14 @@ int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   o.image_width = render.width;
   o.image_height = render.height;
   o.render = args.has("render");
+  if (args.has("log-rate")) {
+    const std::string text = args.get(spec, "log-rate");
+    char* end = nullptr;
+    o.log_rate_hz = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(o.log_rate_hz) || !(o.log_rate_hz > 0)) {
+      return fail("--log-rate " + text + ": expected a positive number of Hz");
+    }
+  }
   o.quiet = args.has("quiet");
   o.interrupt = &g_interrupt;
   return run_batch(o);
@@ -376,12 +417,13 @@ const std::vector<VerbSpec>& verbs() {
         kNoRender,
         kImageSize,
         kCamera,
+        kLogRate,
         {"inject-fault", "KIND@T", "",
          "testing aid: put a NaN into the vehicle state, the MPC reference or the attitude loop "
          "(KIND = state | reference | attitude) at T s; the run must end `diverged`"}}},
       {"compare", "SCENARIO --out DIR",
        "run modified and conventional APF into DIR/modified and DIR/conventional, write DIR/compare.json", 1, 1,
-       {{"out", "DIR", "runs/<name>-compare", "output directory"}, kSet, kNoRender, kImageSize, kCamera}},
+       {{"out", "DIR", "runs/<name>-compare", "output directory"}, kSet, kNoRender, kImageSize, kCamera, kLogRate}},
       {"scan", "SCENARIO --at X,Y,Z [--yaw RAD] --out DIR",
        "one LiDAR scan from a level sensor at a point: DIR/cloud.pcd and DIR/clusters.json", 1, 1,
        {{"at", "X,Y,Z", "", "sensor origin in the world, m (required)"},
@@ -406,6 +448,7 @@ const std::vector<VerbSpec>& verbs() {
         kSet,
         {"render", "", "", "also write each run's PNG images (off by default)"},
         kImageSize,
+        kLogRate,
         {"quiet", "", "", "no progress line on stderr"}}},
       {"merge", "DIR... --out DIR", "join batch directories (e.g. shards) into one: runs/, results.csv, report.md, report.png",
        1, 100000,

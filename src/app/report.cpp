@@ -5,6 +5,7 @@
 #include "render/scene.hpp"
 #include "sim/vehicle_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -234,15 +235,30 @@ std::vector<Vec3> planned_points(const scenario::Scenario& s) {
 
 }  // namespace
 
+int log_stride_for(double rate_hz, double control_rate_hz, std::string* error) {
+  const double n = control_rate_hz / rate_hz;
+  const double whole = std::round(n);
+  if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || !(whole >= 1.0) || std::abs(n - whole) > 1e-9 * whole) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "must be the control rate (%g Hz) divided by a whole number, e.g. %g, %g or %g",
+                  control_rate_hz, control_rate_hz, control_rate_hz / 10.0, control_rate_hz / 100.0);
+    *error = buf;
+    return 0;
+  }
+  return static_cast<int>(whole);
+}
+
 bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, const RunResult& r,
-                       const RenderOptions& render, std::string* error) {
+                       const RenderOptions& render, std::string* error, int log_stride) {
   if (!write_file_atomic(dir + "/scenario.resolved.yaml", scenario::to_resolved_yaml(s, r.resolved_time_limit_s),
                          error)) {
     return false;
   }
   std::string csv = log_csv_header();
-  csv.reserve(r.log.size() * 330 + csv.size());
-  for (const auto& row : r.log) csv += log_csv_row(row);
+  const size_t stride = static_cast<size_t>(std::max(1, log_stride));
+  csv.reserve(r.log.size() / stride * 330 + 330 + csv.size());
+  for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);
+  if (!r.log.empty() && (r.log.size() - 1) % stride != 0) csv += log_csv_row(r.log.back());
   if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
   if (render.enabled) {
     std::vector<Vec3> planned;

@@ -19,9 +19,15 @@ struct RenderOptions {
   std::optional<Vec3> camera_eye_W_m, camera_target_W_m;  // scene.png camera; auto when unset
 };
 
-// Writes every output of a run into dir (each file atomically).
+// log.csv keeps every log_stride-th control tick (and always the last
+// one). For a rate in Hz (`--log-rate`): the stride, or 0 with *error set
+// when rate_hz is not a whole fraction control_rate_hz / n.
+int log_stride_for(double rate_hz, double control_rate_hz, std::string* error);
+
+// Writes every output of a run into dir (each file atomically). The images
+// are drawn from the full log in memory, whatever the stride.
 bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, const RunResult& r,
-                       const RenderOptions& render, std::string* error);
+                       const RenderOptions& render, std::string* error, int log_stride = 1);
 
 // compare.png: the modified and conventional paths of dir/{modified,conventional}.
 bool write_compare_image(const std::string& dir, const scenario::Scenario& s, const RenderOptions& render,

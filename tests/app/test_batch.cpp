@@ -181,16 +181,51 @@ TEST(Batch, BadArgumentsAreOneLineAndExitTwo) {
   const fs::path out = tmp_root() / "never";
   fs::remove_all(out);
   for (const std::string a : {"--seeds 5-1", "--shard 4/3", "--shard 0/3", "--methods modified,fancy", "--jobs 0",
-                               "--seeds x"}) {
+                               "--seeds x", "--log-rate 30", "--log-rate 0", "--log-rate ten"}) {
     const Result r = run("batch " + sc + " " + a + " --out " + out.string());
     EXPECT_EQ(r.code, 2) << a;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << a << ": " << r.err;
     EXPECT_EQ(r.err.rfind("apfsim batch: ", 0), 0u) << r.err;
   }
   EXPECT_EQ(run("batch " + sc).code, 2);  // no --out
+  // --log-rate is checked against every scenario before any run starts.
+  const Result lr = run("batch " + sc + " --log-rate 30 --out " + out.string());
+  EXPECT_NE(lr.err.find("--log-rate 30: " + sc + ": must be the control rate (100 Hz) divided by a whole number"),
+            std::string::npos)
+      << lr.err;
   EXPECT_EQ(run("batch " + (tmp_root() / "missing.yaml").string() + " --out " + out.string()).code, 2);
   EXPECT_EQ(run("merge " + (tmp_root() / "nothing_here").string() + " --out " + out.string()).code, 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Batch, LogRateThinsEveryRunLogAndNothingElse) {
+  const fs::path d = tmp_root() / "log_rate";
+  fs::remove_all(d);
+  const Result r = run("batch " + scenario_file() + " --methods modified --seeds 1 --quiet --log-rate 10 --out " +
+                       d.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path thin = d / "runs/tiny_forest/modified/seed_1";
+  const fs::path full = whole_batch() / "runs/tiny_forest/modified/seed_1";
+  std::istringstream a(slurp(full / "log.csv")), b(slurp(thin / "log.csv"));
+  std::vector<std::string> fa, fb;
+  for (std::string l; std::getline(a, l);) fa.push_back(l);
+  for (std::string l; std::getline(b, l);) fb.push_back(l);
+  ASSERT_GT(fa.size(), 100u);
+  // Header, then rows 0, 10, 20, ... of the full log, then its last row.
+  std::vector<std::string> expect{fa[0]};
+  for (size_t i = 1; i < fa.size(); i += 10) expect.push_back(fa[i]);
+  if ((fa.size() - 2) % 10 != 0) expect.push_back(fa.back());
+  EXPECT_EQ(fb, expect);
+  // Same flight: the results rows agree apart from the timing columns.
+  auto row_of = [](const std::string& csv) {
+    std::istringstream in(csv);
+    std::string l;
+    std::getline(in, l);
+    std::getline(in, l);
+    auto c = split_line(l);
+    return std::vector<std::string>(c.begin(), c.begin() + 12);
+  };
+  EXPECT_EQ(row_of(slurp(d / "results.csv")), row_of(slurp(whole_batch() / "results.csv")));
 }
 
 TEST(Batch, SmallBatchGivesTheExpectedRows) {

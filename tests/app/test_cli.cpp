@@ -111,6 +111,43 @@ TEST(Cli, InjectedFaultEndsDivergedWithEveryOutputWritten) {
   EXPECT_FALSE(fs::exists(bad_dir));
 }
 
+TEST(Cli, LogRateThinsTheLogAndKeepsItsLastRow) {
+  const std::string full = fresh_dir("log_full"), thin = fresh_dir("log_thin");
+  const std::string sc = test::source_path("tests/app/scenarios/free_3d.yaml");
+  ASSERT_EQ(run("run " + sc + " --no-render --out " + full).code, 0);
+  const auto r = run("run " + sc + " --no-render --log-rate 20 --out " + thin);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream a(slurp(full + "/log.csv")), b(slurp(thin + "/log.csv"));
+  std::vector<std::string> fa, fb;
+  for (std::string l; std::getline(a, l);) fa.push_back(l);
+  for (std::string l; std::getline(b, l);) fb.push_back(l);
+  ASSERT_GT(fa.size(), 100u);
+  std::vector<std::string> expect{fa[0]};
+  for (size_t i = 1; i < fa.size(); i += 5) expect.push_back(fa[i]);  // 100 Hz / 20 Hz
+  if ((fa.size() - 2) % 5 != 0) expect.push_back(fa.back());
+  EXPECT_EQ(fb, expect);
+  // The run is the same; its images redraw from the thinned log.
+  auto strip = [](std::string j) {
+    for (const char* k : {"\"wall_time_s\"", "\"real_time_factor\"", "\"perception_ms_per_scan\""}) {
+      const size_t at = j.find(k);
+      if (at != std::string::npos) j.erase(at, j.find('\n', at) - at);
+    }
+    return j;
+  };
+  EXPECT_EQ(strip(slurp(thin + "/summary.json")), strip(slurp(full + "/summary.json")));
+  EXPECT_EQ(run("render " + thin + " --image-size 320x240").code, 0);
+  EXPECT_TRUE(fs::exists(thin + "/xy.png"));
+  // Rates that are not the control rate over a whole number are bad input.
+  for (const char* bad : {"30", "0", "-10", "200", "x", "nan"}) {
+    const std::string dir = fresh_dir("log_bad");
+    const auto b2 = run("run " + sc + " --log-rate " + std::string(bad) + " --out " + dir);
+    EXPECT_EQ(b2.code, 2) << bad;
+    EXPECT_EQ(std::count(b2.err.begin(), b2.err.end(), '\n'), 1) << b2.err;
+    EXPECT_EQ(b2.err.rfind("apfsim run: --log-rate ", 0), 0u) << b2.err;
+    EXPECT_FALSE(fs::exists(dir)) << bad;
+  }
+}
+
 TEST(Cli, PlanWritesTheTrajectoryCsv) {
   const std::string dir = fresh_dir("plan");
   const auto r = run("plan " + test::source_path("scenarios/s1_wall.yaml") + " --out " + dir);
