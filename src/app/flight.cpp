@@ -91,6 +91,19 @@ Vec3 rpy_of(const Quat& q) {
   return Vec3(roll, pitch, yaw);
 }
 
+}  // namespace
+
+Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, bool keep_direction) {
+  if (!keep_direction) return v_W_mps.cwiseMax(-v_max_mps).cwiseMin(v_max_mps);
+  double scale = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(v_W_mps[i]) > v_max_mps[i]) scale = std::min(scale, v_max_mps[i] / std::abs(v_W_mps[i]));
+  }
+  return scale * v_W_mps;
+}
+
+namespace {
+
 bool finite_state(const VehicleState& s) {
   return s.p_W_m.allFinite() && s.v_W_mps.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B_radps.allFinite();
 }
@@ -198,6 +211,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
   sum.status = "timeout";
 
+  const bool saturate_direction = s.apf.velocity_saturation == "direction";
   using Fault = FaultInjection::Kind;
   bool fault_pending = options.fault.kind != Fault::kNone;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -249,9 +263,8 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     }
     row.apf_active = active;
     if (active) {
-      // F_t as a velocity command (m/s), saturated per axis at v_max.
-      v_cmd = s.apf.velocity_gain * v_cmd;
-      v_cmd = v_cmd.cwiseMax(-s.uav.limits.v_max_mps).cwiseMin(s.uav.limits.v_max_mps);
+      // F_t as a velocity command (m/s), saturated at v_max.
+      v_cmd = saturate_velocity(s.apf.velocity_gain * v_cmd, s.uav.limits.v_max_mps, saturate_direction);
       // Altitude floor: the ground is removed from the clusters, so nothing
       // in the field stops a descent. Below min_altitude (or about to cross
       // it within 1 s) the commanded descent rate is limited to reach the

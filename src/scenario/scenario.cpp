@@ -661,6 +661,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     o.obstacle_point = a.choice("obstacle_point", o.obstacle_point, {"nearest", "centroid"});
     o.d_min_m = a.number("d_min", o.d_min_m, 0.0, 10.0, true);
     o.velocity_gain = a.number("velocity_gain", o.velocity_gain, 0.0, 1e6, true);
+    o.velocity_saturation = a.choice("velocity_saturation", o.velocity_saturation, {"per_axis", "direction"});
     o.min_altitude_m = a.number("min_altitude", o.min_altitude_m, 0.0, 1e4);
     o.k_att = a.number("k_att", o.k_att, 0.0, 1e6);
     o.att_max_mps = a.number("att_max", o.att_max_mps, 0.0, 100.0, true);
@@ -898,6 +899,7 @@ std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_t
   e << YAML::Key << "obstacle_point" << YAML::Value << a.obstacle_point;
   e << YAML::Key << "d_min" << YAML::Value << a.d_min_m;
   e << YAML::Key << "velocity_gain" << YAML::Value << a.velocity_gain;
+  e << YAML::Key << "velocity_saturation" << YAML::Value << a.velocity_saturation;
   e << YAML::Key << "min_altitude" << YAML::Value << a.min_altitude_m;
   e << YAML::Key << "k_att" << YAML::Value << a.k_att;
   e << YAML::Key << "att_max" << YAML::Value << a.att_max_mps;

@@ -53,7 +53,11 @@ struct ApfSpec {
   double f_threshold = 0.2;
   std::string obstacle_point = "nearest";  // nearest | centroid
   double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
-  double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, per-axis saturated at v_max (1: the paper's mapping)
+  double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, saturated at v_max (1: the paper's mapping)
+  // How gain * F_t is brought inside the v_max box: per_axis clips each
+  // axis (the direction can turn by up to 45 deg); direction scales the
+  // whole vector, keeping the direction F_t points in.
+  std::string velocity_saturation = "per_axis";  // per_axis | direction
   double min_altitude_m = 1.0;  // the APF never commands a descent below this height (the ground is not a cluster)
   double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
   double att_max_mps = 2.0;  // khatib method only: attractive force saturation
