@@ -15,6 +15,7 @@
 #   APFSIM_FUZZ_BUILD_DIR   build dir (default: <repo>/build-fuzz)
 #   APFSIM_FUZZ_JOBS        build parallelism (default: 2)
 #   APFSIM_FUZZ_ARGS        extra libFuzzer flags (e.g. "-jobs=2 -workers=2")
+#   APFSIM_FUZZ_TIMEOUT     seconds one input may take (default 30; see below)
 set -euo pipefail
 
 seconds="${1:-60}"
@@ -60,11 +61,18 @@ sed -i 's#files/#../tests/bad_inputs/files/#g' "$run/seeds/"*.yaml
 cp "$repo"/scenarios/*.yaml "$run/seeds/" 2> /dev/null || true
 cp "$repo"/tests/fuzz/seeds/*.yaml "$run/seeds/"
 
+# Per-input time limit (a hang). The loader's work bounds keep any input
+# under a second in a Release build (tools/bad_input_times.sh checks the
+# corpus), but this build is instrumented (ASan + UBSan + coverage) and about
+# 20x slower: tests/bad_inputs/095_random_too_much_work.yaml, which runs into
+# the random-world work bound, takes 0.5 s in Release and 10 s here.
+timeout="${APFSIM_FUZZ_TIMEOUT:-30}"
+
 echo "fuzz.sh: running $fuzzer for ${seconds} s (corpus $run/corpus)"
 status=0
 # shellcheck disable=SC2086
 "$fuzzer" "$run/corpus" "$run/seeds" \
-  -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=8192 \
+  -max_total_time="$seconds" -timeout="$timeout" -rss_limit_mb=2048 -max_len=8192 \
   -dict="$repo/tests/fuzz/scenario.dict" -artifact_prefix="$run/artifacts/" \
   -print_final_stats=1 ${APFSIM_FUZZ_ARGS:-} || status=$?
 if [ "$status" -ne 0 ]; then
