@@ -20,26 +20,6 @@ using detail::VAlign;
 
 namespace {
 
-// Sizes at 1600x1200, scaled like the other plots.
-struct BarStyle {
-  double k = 1.0;
-  double title_fs = 34, label_fs = 28, tick_fs = 23, legend_fs = 23, note_fs = 18;
-  double line = 1.0;
-};
-
-BarStyle make_bar_style(const PlotOptions& opt) {
-  BarStyle s;
-  const double fs = std::isfinite(opt.font_scale) && opt.font_scale > 0 ? opt.font_scale : 1.0;
-  s.k = std::max(0.15, std::min(opt.width / 1600.0, opt.height / 1200.0));
-  const double kf = s.k * fs;
-  s.title_fs = std::max(7.0, 34.0 * kf);
-  s.label_fs = std::max(6.0, 28.0 * kf);
-  s.tick_fs = std::max(6.0, 23.0 * kf);
-  s.legend_fs = std::max(6.0, 23.0 * kf);
-  s.note_fs = std::max(5.0, 18.0 * kf);
-  s.line = std::max(0.5, s.k);
-  return s;
-}
 
 Rgba bar_palette(std::size_t i) {
   static const Rgba p[] = {{0.10f, 0.36f, 0.82f, 1.f}, {0.88f, 0.30f, 0.08f, 1.f}, {0.15f, 0.62f, 0.25f, 1.f},
@@ -74,7 +54,7 @@ Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Ima
   } guard{cr, surface};
   cairo_set_source_rgb(cr, 1, 1, 1);
   cairo_paint(cr);
-  const BarStyle st = make_bar_style(opt);
+  const detail::PlotStyle st = detail::make_plot_style(opt);
 
   const std::size_t ng = std::max<std::size_t>(1, spec.groups.size());
   std::size_t ns = spec.series.size();

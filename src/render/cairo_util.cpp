@@ -1,6 +1,7 @@
 #include "render/cairo_util.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -132,6 +133,20 @@ Status overlay_title(Image* img, const std::string& title) {
   if (!st.ok()) return st;
   *img = std::move(res);
   return Status::Ok();
+}
+
+PlotStyle make_plot_style(const PlotOptions& opt) {
+  PlotStyle s;
+  const double fs = std::isfinite(opt.font_scale) && opt.font_scale > 0 ? opt.font_scale : 1.0;
+  s.k = std::max(0.15, std::min(opt.width / 1600.0, opt.height / 1200.0));
+  const double kf = s.k * fs;
+  s.title_fs = std::max(7.0, 34.0 * kf);
+  s.label_fs = std::max(6.0, 28.0 * kf);
+  s.tick_fs = std::max(6.0, 23.0 * kf);
+  s.legend_fs = std::max(6.0, 23.0 * kf);
+  s.note_fs = std::max(5.0, 18.0 * kf);
+  s.line = std::max(0.5, s.k);
+  return s;
 }
 
 }  // namespace apfsim::render::detail

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "render/image.hpp"
+#include "render/plot.hpp"
 
 #include <cairo.h>
 
@@ -23,6 +24,15 @@ enum class VAlign { kTop, kMiddle, kBaseline, kBottom };
 void draw_text(cairo_t* cr, const std::string& text, double x, double y, double size_px, HAlign ha, VAlign va,
                bool bold = false, double angle_rad = 0.0);
 double text_width(cairo_t* cr, const std::string& text, double size_px, bool bold = false);
+
+// Font sizes and line width of the 2D plots, in pixels: the sizes at
+// 1600x1200, scaled with the image (k) and PlotOptions::font_scale.
+struct PlotStyle {
+  double k = 1.0;  // pixel scale relative to 1600x1200
+  double title_fs = 34, label_fs = 28, tick_fs = 23, legend_fs = 23, note_fs = 18;
+  double line = 1.0;
+};
+PlotStyle make_plot_style(const PlotOptions& opt);
 
 // Title in a translucent box, top-left, on an existing image.
 Status overlay_title(Image* img, const std::string& title);

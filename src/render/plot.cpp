@@ -80,24 +80,8 @@ namespace {
 
 // ---------------------------------------------------------------- layout
 
-struct Style {
-  double k = 1.0;  // pixel scale relative to 1600x1200
-  double title_fs = 34, label_fs = 28, tick_fs = 23, legend_fs = 23;
-  double line = 1.0;
-};
-
-Style make_style(const PlotOptions& opt) {
-  Style s;
-  const double fs = std::isfinite(opt.font_scale) && opt.font_scale > 0 ? opt.font_scale : 1.0;
-  s.k = std::max(0.15, std::min(opt.width / 1600.0, opt.height / 1200.0));
-  const double kf = s.k * fs;
-  s.title_fs = std::max(7.0, 34.0 * kf);
-  s.label_fs = std::max(6.0, 28.0 * kf);
-  s.tick_fs = std::max(6.0, 23.0 * kf);
-  s.legend_fs = std::max(6.0, 23.0 * kf);
-  s.line = std::max(0.5, s.k);
-  return s;
-}
+using Style = detail::PlotStyle;
+Style make_style(const PlotOptions& opt) { return detail::make_plot_style(opt); }
 
 struct Canvas {
   cairo_surface_t* surface = nullptr;
