@@ -183,14 +183,14 @@ TEST(Cli, SaveCloudsWritesEveryScan) {
   EXPECT_TRUE(fs::exists(dir + "/clouds/scan_00000.pcd"));
 }
 
-TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) {
-  const std::string dir = fresh_dir("sigint");
-  // A flight that never ends by itself (the conventional APF stalls in
-  // front of the S1 wall), interrupted after 4 s of wall time (the handlers are
-  // installed before loading, so an early signal still ends it cleanly).
-  const auto r = run("--version >/dev/null && timeout --preserve-status -s INT 4 " + std::string(APFSIM_EXE) +
-                     " run " + test::source_path("scenarios/s1_wall.yaml") + " --method conventional --out " + dir +
-                     " --no-render --set time_limit=100000");
+// A flight that never ends by itself (the conventional APF stalls in front
+// of the S1 wall), sent `signal` after 4 s of wall time (the handlers are
+// installed before loading, so an early signal still ends it cleanly).
+static void expect_signal_ends_run_as_interrupted(const std::string& signal) {
+  const std::string dir = fresh_dir("signal_" + signal);
+  const auto r = run("--version >/dev/null && timeout --preserve-status -s " + signal + " 4 " +
+                     std::string(APFSIM_EXE) + " run " + test::source_path("scenarios/s1_wall.yaml") +
+                     " --method conventional --out " + dir + " --no-render --set time_limit=100000");
   EXPECT_EQ(r.code, 0) << r.err;
   const std::string summary = slurp(dir + "/summary.json");
   EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
@@ -198,3 +198,6 @@ TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) {
   EXPECT_GT(std::count(log.begin(), log.end(), '\n'), 100);
   EXPECT_FALSE(fs::exists(dir + "/summary.json.tmp"));
 }
+
+TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) { expect_signal_ends_run_as_interrupted("INT"); }
+TEST(Cli, SigtermEndsTheRunCleanlyAsInterrupted) { expect_signal_ends_run_as_interrupted("TERM"); }
