@@ -108,15 +108,6 @@ std::string read_summary_field(const std::string& summary_path, const std::strin
 std::string read_status(const std::string& summary_path) { return read_summary_field(summary_path, "status"); }
 std::string read_method(const std::string& summary_path) { return read_summary_field(summary_path, "method"); }
 
-Eigen::Isometry3d pose_of(const Vec3& p, const Vec3& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-
 std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
   std::vector<Vec2> r;
   r.reserve(pts.size());
@@ -150,9 +141,9 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
       const size_t ghosts = 5;
       for (size_t g = 0; g < ghosts; ++g) {
         const size_t i = (n - 1) * g / ghosts;
-        scene.vehicle_poses.push_back(pose_of(series.p_W_m[i], series.rpy_rad[i]));
+        scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m[i], series.rpy_rad[i]));
       }
-      scene.vehicle_poses.push_back(pose_of(series.p_W_m.back(), series.rpy_rad.back()));
+      scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m.back(), series.rpy_rad.back()));
     }
     render::Polyline3 plan_line;
     plan_line.points = planned;

@@ -29,6 +29,17 @@ struct Shape {
   Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // shape frame in world
 };
 
+// The pose of a frame at xyz_m with roll-pitch-yaw rpy_rad (URDF/scenario
+// convention: R = Rz(yaw) Ry(pitch) Rx(roll)).
+inline Eigen::Isometry3d pose_from_xyz_rpy(const Vec3& xyz_m, const Vec3& rpy_rad) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = (Eigen::AngleAxisd(rpy_rad.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy_rad.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(rpy_rad.x(), Vec3::UnitX()))
+                   .toRotationMatrix();
+  X.translation() = xyz_m;
+  return X;
+}
+
 struct WorldGeometry {
   bool ground = true;  // plane z = 0
   std::vector<Shape> obstacles;

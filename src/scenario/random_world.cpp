@@ -6,16 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <iomanip>
 #include <limits>
-#include <set>
-#include <sstream>
-#include <stdexcept>
 
 namespace apfsim::scenario {
 
 namespace {
-
 
 constexpr double kMaxCoordinate_m = 1e5;
 constexpr int kMaxCount = 10000;
@@ -37,21 +32,12 @@ using RandomWorldError = detail::ReadError;
 // nearest double to the decimal N e-6.)
 double q6(double v) { return std::round(v * 1e6) / 1e6; }
 
-Eigen::Isometry3d pose_of(const Vec3& xyz, const Vec3& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = xyz;
-  return X;
-}
-
 ObstacleSpec make_box(const Vec3& size, const Vec3& xyz, double yaw) {
   ObstacleSpec o;
   o.shape.kind = Shape::Kind::kBox;
   o.shape.box_size_m = Vec3(q6(size.x()), q6(size.y()), q6(size.z()));
   o.rpy_rad = Vec3(0, 0, q6(yaw));
-  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  o.shape.X_WS = pose_from_xyz_rpy(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
   return o;
 }
 
@@ -60,7 +46,7 @@ ObstacleSpec make_cylinder(double r, double h, const Vec3& xyz) {
   o.shape.kind = Shape::Kind::kCylinder;
   o.shape.radius_m = q6(r);
   o.shape.height_m = q6(h);
-  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  o.shape.X_WS = pose_from_xyz_rpy(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
   return o;
 }
 
@@ -68,7 +54,7 @@ ObstacleSpec make_sphere(double r, const Vec3& xyz) {
   ObstacleSpec o;
   o.shape.kind = Shape::Kind::kSphere;
   o.shape.radius_m = q6(r);
-  o.shape.X_WS = pose_of(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
+  o.shape.X_WS = pose_from_xyz_rpy(Vec3(q6(xyz.x()), q6(xyz.y()), q6(xyz.z())), o.rpy_rad);
   return o;
 }
 

@@ -291,18 +291,6 @@ YAML::Node parse_checked(const std::string& text, const std::string& file, const
   }
 }
 
-// A YAML mapping being read under a key path, with the checks every value
-// gets: type, finiteness, range, and no keys beyond those read.
-
-Eigen::Isometry3d pose_from(const Vec3& xyz, const Vec3& rpy) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = (Eigen::AngleAxisd(rpy.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(rpy.x(), Vec3::UnitX()))
-                   .toRotationMatrix();
-  X.translation() = xyz;
-  return X;
-}
-
 std::string resolve(const std::string& dir, const std::string& p) {
   // Absolute, so scenario.resolved.yaml (written into the run directory)
   // still finds the files.
@@ -346,7 +334,7 @@ ObstacleSpec read_obstacle(Section& item, const std::string& dir, MeshCache* mes
   ObstacleSpec o;
   const Vec3 xyz = s.vec3("xyz", Vec3::Zero(), -kMaxCoordinate_m, kMaxCoordinate_m, false, true);
   o.rpy_rad = s.vec3("rpy", Vec3::Zero(), -4 * kPi, 4 * kPi);
-  o.shape.X_WS = pose_from(xyz, o.rpy_rad);
+  o.shape.X_WS = pose_from_xyz_rpy(xyz, o.rpy_rad);
   if (kind == "box") {
     o.shape.kind = Shape::Kind::kBox;
     o.shape.box_size_m = s.vec3("size", Vec3::Ones(), 0.0, 1e4, true, true);
@@ -628,7 +616,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
         throw LoadError(s.message);
       }
       for (auto& o : generated) {
-        o.shape.X_WS = pose_from(o.shape.X_WS.translation(), o.rpy_rad);  // as a reload builds it
+        o.shape.X_WS = pose_from_xyz_rpy(o.shape.X_WS.translation(), o.rpy_rad);  // as a reload builds it
         out->obstacles.push_back(std::move(o));
       }
     }
