@@ -37,3 +37,5 @@ apf:
   # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
   # flies (README, "The APF supervisor").
   velocity_gain: 10.0
+  # The first wave's mapping (README, "apf.command"): v = gain F_t, saturated.
+  command: velocity

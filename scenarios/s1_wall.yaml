@@ -6,7 +6,8 @@ description: >-
   oscillates along x; the modified APF (translational + rotational repulsion)
   flies around the wall at a few metres and reaches the goal. Table I,
   scenario 1: k_rt 153, k_rr 1720, v_max 2 m/s, d0 15 m, c_tolerance 1,
-  F_threshold 0.2.
+  F_threshold 0.2. Assumption: a_max 1 m/s^2 (the paper gives a_max only for
+  the experiment).
 seed: 1
 uav:
   start: [0, 0, 2]
@@ -26,6 +27,3 @@ apf:
   d0: 15.0
   cluster_tolerance: 1.0
   f_threshold: 0.2
-  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
-  # flies (README, "The APF supervisor"). 1 is the literal mapping.
-  velocity_gain: 10.0

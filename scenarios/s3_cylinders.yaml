@@ -5,6 +5,7 @@ description: >-
   are so large that the vehicle does not return to the planned trajectory,
   but it reaches the goal without a collision. Table I, scenario 3: k_rt 95,
   k_rr 600, v_max 1.5 m/s, d0 15 m, c_tolerance 1, F_threshold 1.6.
+  Assumption: a_max 1 m/s^2 (the paper gives a_max only for the experiment).
 seed: 1
 uav:
   start: [0, 0, 2]
@@ -31,6 +32,3 @@ apf:
   d0: 15.0
   cluster_tolerance: 1.0
   f_threshold: 1.6
-  # Not in Table I: m/s of commanded velocity per unit of F_t while the APF
-  # flies (README, "The APF supervisor"). 1 is the literal mapping.
-  velocity_gain: 10.0

@@ -1,7 +1,9 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  batch.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp sensing.cpp)
+  batch.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp sensing.cpp)
+# `apfsim reproduce` finds the paper's scenario files here by default.
+target_compile_definitions(apfsim_app PRIVATE APFSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(apfsim_app PUBLIC
   apfsim_scenario apfsim_planning apfsim_control apfsim_perception apfsim_lidar apfsim_sim apfsim_render)
 target_compile_options(apfsim_app PRIVATE ${APFSIM_WARNINGS})

@@ -5,6 +5,7 @@
 #include "app/flight.hpp"
 #include "app/json.hpp"
 #include "app/report.hpp"
+#include "app/reproduce.hpp"
 #include "app/sensing.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/lidar/pcd_writer.hpp"
@@ -397,6 +398,47 @@ int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   return run_batch(o);
 }
 
+int cmd_reproduce(const VerbSpec& spec, const ParsedArgs& args) {
+  ReproduceOptions o;
+  std::string err;
+  auto fail = [&](const std::string& e) { return bad_input("apfsim reproduce: " + e); };
+  if (!args.has("out")) return fail("--out DIR is required");
+  o.out_dir = args.get(spec, "out");
+  if (!parse_seed_list(args.get(spec, "seeds"), &o.seeds, &err)) return fail(err);
+  if (args.has("command")) {
+    o.command = args.get(spec, "command");
+    planning::ApfCommand c;
+    if (!planning::parse_apf_command(o.command, &c)) {
+      return fail("--command " + o.command + ": expected velocity, velocity_correction, goal_point or correction");
+    }
+  }
+  o.scenario_dir = args.has("scenarios") ? args.get(spec, "scenarios") : default_scenario_dir();
+  if (args.has("jobs")) {
+    const std::string j = args.get(spec, "jobs");
+    std::vector<std::uint64_t> v;
+    if (!parse_seed_list(j, &v, &err) || v.size() != 1 || v[0] < 1 || v[0] > 4096) {
+      return fail("--jobs " + j + ": expected a whole number from 1 to 4096");
+    }
+    o.jobs = static_cast<int>(v[0]);
+  }
+  if (args.has("noise")) {
+    const std::string text = args.get(spec, "noise");
+    char* end = nullptr;
+    o.noise_std_m = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(o.noise_std_m) || o.noise_std_m < 0) {
+      return fail("--noise " + text + ": expected a number of metres >= 0");
+    }
+  }
+  for (const auto& text : args.all("set")) {
+    scenario::Override ov;
+    if (!scenario::parse_override(text, &ov, &err)) return bad_input("apfsim: " + err);
+    o.overrides.push_back(ov);
+  }
+  o.quiet = args.has("quiet");
+  o.interrupt = &g_interrupt;
+  return run_reproduce(o);
+}
+
 int cmd_merge(const VerbSpec& spec, const ParsedArgs& args) {
   if (!args.has("out")) return bad_input("apfsim merge: --out DIR is required");
   return merge_batches(args.positional, args.get(spec, "out"), args.has("quiet"));
@@ -450,6 +492,18 @@ const std::vector<VerbSpec>& verbs() {
         kImageSize,
         kLogRate,
         {"quiet", "", "", "no progress line on stderr"}}},
+      {"reproduce", "--out DIR [--seeds LIST] [--command C] [--jobs J]",
+       "check the paper's claims: S1-S5 x modified, conventional x seeds (sensor noise on); write DIR/reproduction.md "
+       "and DIR/reproduction.json",
+       0, 0,
+       {{"out", "DIR", "", "output directory (required): the batch's runs/ and reports, plus the reproduction files"},
+        {"seeds", "LIST", "1-10", "seeds, e.g. 1-10; a claim is reproduced when it holds in at least 90% of them"},
+        {"command", "C", "the scenarios' apf.command", "velocity | velocity_correction | goal_point | correction"},
+        {"jobs", "J", "all cores", "runs in parallel (threads)"},
+        {"noise", "M", "0.01", "sensor.noise_std for every run, m"},
+        {"scenarios", "DIR", "the source tree's scenarios/", "folder holding s1_wall.yaml ... s5_experiment.yaml"},
+        kSet,
+        {"quiet", "", "", "no progress line on stderr"}}},
       {"merge", "DIR... --out DIR", "join batch directories (e.g. shards) into one: runs/, results.csv, report.md, report.png",
        1, 100000,
        {{"out", "DIR", "", "merged batch directory (required; may be one of the inputs)"},
@@ -468,6 +522,7 @@ int run_verb(const VerbSpec& spec, const ParsedArgs& args) {
   if (spec.name == "generate") return cmd_generate(spec, args);
   if (spec.name == "batch") return cmd_batch(spec, args);
   if (spec.name == "merge") return cmd_merge(spec, args);
+  if (spec.name == "reproduce") return cmd_reproduce(spec, args);
   return 2;
 }
 

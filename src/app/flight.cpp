@@ -83,6 +83,23 @@ planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   return p;
 }
 
+planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method m) {
+  planning::SupervisorConfig c;
+  planning::parse_apf_command(s.apf.command, &c.command);
+  c.velocity_gain = s.apf.velocity_gain;
+  c.saturation = s.apf.velocity_saturation == "direction" ? planning::VelocitySaturation::kDirection
+                                                          : planning::VelocitySaturation::kPerAxis;
+  c.v_max_mps = s.uav.limits.v_max_mps;
+  c.f_threshold = s.apf.f_threshold;
+  c.f_threshold_off = s.apf.f_threshold_off_value();
+  c.ground = s.ground;
+  c.min_altitude_m = s.apf.min_altitude_m;
+  c.attraction = m == Method::kKhatib;
+  c.k_att_per_s = s.apf.k_att;
+  c.att_max_mps = s.apf.att_max_mps;
+  return c;
+}
+
 Vec3 rpy_of(const Quat& q) {
   const Mat3 R = q.toRotationMatrix();
   const double pitch = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
@@ -93,60 +110,11 @@ Vec3 rpy_of(const Quat& q) {
 
 }  // namespace
 
-Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, bool keep_direction) {
-  if (!keep_direction) return v_W_mps.cwiseMax(-v_max_mps).cwiseMin(v_max_mps);
-  double scale = 1.0;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(v_W_mps[i]) > v_max_mps[i]) scale = std::min(scale, v_max_mps[i] / std::abs(v_W_mps[i]));
-  }
-  return scale * v_W_mps;
-}
-
 namespace {
 
 bool finite_state(const VehicleState& s) {
   return s.p_W_m.allFinite() && s.v_W_mps.allFinite() && s.q_WB.coeffs().allFinite() && s.w_B_radps.allFinite();
 }
-
-// Heading of the planned trajectory at time t: its horizontal velocity
-// direction; where that is zero (at rest at the ends), the direction from
-// the vehicle to the next waypoint not yet reached along the path.
-class HeadingSource {
- public:
-  HeadingSource(const scenario::Scenario& s, const planning::Trajectory& traj) : traj_(traj) {
-    points_.push_back(s.uav.start_W_m);
-    points_.insert(points_.end(), s.mission.waypoints_W_m.begin(), s.mission.waypoints_W_m.end());
-    double acc = 0;
-    chord_.push_back(0);
-    for (size_t i = 1; i < points_.size(); ++i) {
-      acc += (points_[i] - points_[i - 1]).norm();
-      chord_.push_back(acc);
-    }
-  }
-  double operator()(const TrajectoryPoint& tp, const Vec3& q_W_m) const {
-    const double t_s = tp.t_s;
-    const Vec2 vxy = tp.v_W_mps.head<2>();
-    if (vxy.norm() > 1e-3) return std::atan2(vxy.y(), vxy.x());
-    const double s = (t_s >= traj_.duration_s()) ? chord_.back() + 1 : traj_.s_at(t_s);
-    size_t k = points_.size() - 1;
-    for (size_t i = 1; i < points_.size(); ++i) {
-      if (chord_[i] > s + 1e-9) {
-        k = i;
-        break;
-      }
-    }
-    const Vec2 d = (points_[k] - q_W_m).head<2>();
-    if (d.norm() < 1e-6) return last_;
-    last_ = std::atan2(d.y(), d.x());
-    return last_;
-  }
-
- private:
-  const planning::Trajectory& traj_;
-  std::vector<Vec3> points_;
-  std::vector<double> chord_;
-  mutable double last_ = 0.0;
-};
 
 }  // namespace
 
@@ -195,7 +163,15 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   stack.reset(physics.state(), s.uav.start_yaw_rad);
 
   const planning::ApfParams apf = apf_params(s, options.method);
-  const HeadingSource heading(s, traj);
+  std::vector<Vec3> route{s.uav.start_W_m};
+  route.insert(route.end(), s.mission.waypoints_W_m.begin(), s.mission.waypoints_W_m.end());
+  planning::TrajectoryHeading heading(traj, route);
+  planning::ApfSupervisor supervisor;
+  if (Status st = supervisor.configure(supervisor_config(s, options.method), &traj, stack.reference_offsets_s());
+      !st.ok()) {
+    return Status::Error(st.code, s.path + ": apf: " + st.message);
+  }
+  std::vector<Vec3> reference;
   const Vec3 goal = s.goal_W_m();
   const double dt_c = 1.0 / s.sim.control_rate_hz;
   const int substeps = static_cast<int>(std::lround(s.sim.physics_rate_hz / s.sim.control_rate_hz));
@@ -206,12 +182,10 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   std::vector<PerceivedObstacle> obstacles;
   double min_clearance = std::numeric_limits<double>::infinity();
   double perception_s = 0.0;
-  bool was_active = false;
   Vec3 prev_p = s.uav.start_W_m;
   out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
   sum.status = "timeout";
 
-  const bool saturate_direction = s.apf.velocity_saturation == "direction";
   using Fault = FaultInjection::Kind;
   bool fault_pending = options.fault.kind != Fault::kNone;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -238,12 +212,16 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
       ++sum.scans;
     }
 
-    // APF supervisor.
+    // APF supervisor: the forces at the point the cloud is seen from (or
+    // the centre of mass, apf.evaluate_at), the switch and the reference.
     LogRow row;
     row.t_s = t;
     const TrajectoryPoint planned_now = traj.sample(t);
     const double phi = heading(planned_now, x.p_W_m);
-    const planning::ApfForces f = planning::compute_repulsive_forces(x.p_W_m, phi, obstacles, apf);
+    const Vec3 q_apf = s.apf.evaluate_at == "centre_of_mass"
+                           ? x.p_W_m
+                           : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle.params.p_B_lidar_m);
+    const planning::ApfForces f = planning::compute_repulsive_forces(q_apf, phi, obstacles, apf);
     row.f_rt = f.f_rt;
     row.f_rr = f.f_rr;
     row.f_t = f.f_t;
@@ -251,38 +229,18 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.phi_rad = phi;
     row.clusters = static_cast<int>(obstacles.size());
 
-    Vec3 v_cmd = Vec3::Zero();
-    bool active = false;
-    if (options.method == Method::kKhatib) {
-      // Classic APF: the field alone flies the vehicle.
-      active = true;
-      v_cmd = planning::attractive_force(x.p_W_m, goal, s.apf.k_att, s.apf.att_max_mps) + f.f_t;
-    } else {
-      active = planning::apf_active(f, apf);
-      v_cmd = f.f_t;
-    }
-    row.apf_active = active;
-    if (active) {
-      // F_t as a velocity command (m/s), saturated at v_max.
-      v_cmd = saturate_velocity(s.apf.velocity_gain * v_cmd, s.uav.limits.v_max_mps, saturate_direction);
-      // Altitude floor: the ground is removed from the clusters, so nothing
-      // in the field stops a descent. Below min_altitude (or about to cross
-      // it within 1 s) the commanded descent rate is limited to reach the
-      // floor, never to pass it.
-      if (s.ground && v_cmd.z() < 0.0) {
-        const double room_m = stack.setpoint().p_W_m.z() - s.apf.min_altitude_m;
-        v_cmd.z() = std::max(v_cmd.z(), std::min(0.0, room_m / 1.0));
-      }
-      stack.set_velocity_reference(v_cmd);
-      if (!was_active) ++sum.apf_activations;
-      sum.apf_active_s += dt_c;
-    } else {
-      stack.set_trajectory_reference(&traj, t);
-    }
-    if (fault_now && options.fault.kind == Fault::kReference) {
-      stack.set_velocity_reference(Vec3(kNaN, 0.0, 0.0));
-    }
-    was_active = active;
+    planning::SupervisorInput sin;
+    sin.t_s = t;
+    sin.q_W_m = x.p_W_m;
+    sin.p_virtual_W_m = stack.setpoint().p_W_m;
+    sin.forces = f;
+    sin.goal_W_m = goal;
+    const planning::SupervisorTick& decision = supervisor.tick(sin, &reference);
+    row.apf_active = decision.active;
+    if (decision.switched_on) ++sum.apf_activations;
+    if (decision.active) sum.apf_active_s += dt_c;
+    if (fault_now && options.fault.kind == Fault::kReference) reference[0].x() = kNaN;
+    stack.set_reference(reference);
 
     // MPC tick (100 Hz) and the PID cascade over the physics substeps.
     const Status mpc_status = stack.tick_mpc(x);

@@ -89,10 +89,6 @@ struct RunOptions {
   FaultInjection fault;
 };
 
-// The APF's velocity command brought inside the box |v_i| <= v_max_i:
-// clipped per axis, or (keep_direction) scaled as a whole.
-Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, bool keep_direction);
-
 // Plans the trajectory of the scenario (start + waypoints) with TOPP-RA.
 Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out);
 

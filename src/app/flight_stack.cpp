@@ -36,14 +36,7 @@ void FlightStack::reset(const VehicleState& state, double yaw_rad) {
   for (auto& r : ref_) r = state.p_W_m;
 }
 
-void FlightStack::set_trajectory_reference(const planning::Trajectory* traj, double t_s) {
-  for (size_t i = 0; i < offsets_s_.size(); ++i) ref_[i] = traj->sample(t_s + offsets_s_[i]).p_W_m;
-}
-
-void FlightStack::set_velocity_reference(const Vec3& v_W_mps) {
-  const Vec3 p0 = mpc_.state().p_W_m;
-  for (size_t i = 0; i < offsets_s_.size(); ++i) ref_[i] = p0 + v_W_mps * offsets_s_[i];
-}
+void FlightStack::set_reference(const std::vector<Vec3>& ref_W_m) { ref_ = ref_W_m; }
 
 Status FlightStack::tick_mpc(const VehicleState& state) {
   const Status st = mpc_.step(ref_, &setpoint_);

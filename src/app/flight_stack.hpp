@@ -19,10 +19,10 @@ class FlightStack {
   // The vehicle at rest: the virtual vehicle starts where the real one is.
   void reset(const VehicleState& state, double yaw_rad);
 
-  // Next MPC horizon follows the trajectory sampled at t + offsets.
-  void set_trajectory_reference(const planning::Trajectory* traj, double t_s);
-  // Next MPC horizon moves from the virtual vehicle's position along v (m/s).
-  void set_velocity_reference(const Vec3& v_W_mps);
+  // The next MPC horizon reference: one position per reference_offsets_s()
+  // sample (the APF supervisor fills it).
+  void set_reference(const std::vector<Vec3>& ref_W_m);
+  const std::vector<double>& reference_offsets_s() const { return offsets_s_; }
 
   // One 100 Hz tick: MPC step, then the position loop on the new setpoint.
   Status tick_mpc(const VehicleState& state);

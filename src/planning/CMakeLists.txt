@@ -6,6 +6,7 @@ add_library(apfsim_planning STATIC
   toppra/toppra.cpp
   toppra/trajectory.cpp
   apf/apf_forces.cpp
+  apf/supervisor.cpp
 )
 target_link_libraries(apfsim_planning PUBLIC apfsim_core)
 target_compile_options(apfsim_planning PRIVATE ${APFSIM_WARNINGS})

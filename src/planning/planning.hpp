@@ -2,6 +2,7 @@
 #pragma once
 
 #include "planning/apf/apf_forces.hpp"
+#include "planning/apf/supervisor.hpp"
 #include "planning/path/cubic_spline_path.hpp"
 #include "planning/toppra/toppra.hpp"
 #include "planning/toppra/trajectory.hpp"

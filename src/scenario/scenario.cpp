@@ -646,6 +646,15 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     o.d0_m = a.number("d0", o.d0_m, 0.0, 1000.0, true);
     o.cluster_tolerance_m = a.number("cluster_tolerance", o.cluster_tolerance_m, 0.0, 100.0, true);
     o.f_threshold = a.number("f_threshold", o.f_threshold, 0.0, 1e9, true);
+    if (a.has("f_threshold_off")) {
+      o.f_threshold_off = a.number("f_threshold_off", o.f_threshold, 0.0, 1e9, true);
+      if (*o.f_threshold_off > o.f_threshold) {
+        a.fail(a.key("f_threshold_off"), "must be <= apf.f_threshold (" + fmt(o.f_threshold) + "), got " +
+                                             fmt(*o.f_threshold_off));
+      }
+    }
+    o.command = a.choice("command", o.command, {"velocity", "velocity_correction", "goal_point", "correction"});
+    o.evaluate_at = a.choice("evaluate_at", o.evaluate_at, {"sensor", "centre_of_mass"});
     o.obstacle_point = a.choice("obstacle_point", o.obstacle_point, {"nearest", "centroid"});
     o.d_min_m = a.number("d_min", o.d_min_m, 0.0, 10.0, true);
     o.velocity_gain = a.number("velocity_gain", o.velocity_gain, 0.0, 1e6, true);
@@ -884,6 +893,9 @@ std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_t
   e << YAML::Key << "d0" << YAML::Value << a.d0_m;
   e << YAML::Key << "cluster_tolerance" << YAML::Value << a.cluster_tolerance_m;
   e << YAML::Key << "f_threshold" << YAML::Value << a.f_threshold;
+  e << YAML::Key << "f_threshold_off" << YAML::Value << a.f_threshold_off_value();
+  e << YAML::Key << "command" << YAML::Value << a.command;
+  e << YAML::Key << "evaluate_at" << YAML::Value << a.evaluate_at;
   e << YAML::Key << "obstacle_point" << YAML::Value << a.obstacle_point;
   e << YAML::Key << "d_min" << YAML::Value << a.d_min_m;
   e << YAML::Key << "velocity_gain" << YAML::Value << a.velocity_gain;

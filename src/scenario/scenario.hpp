@@ -51,6 +51,16 @@ struct ApfSpec {
   double d0_m = 15.0;
   double cluster_tolerance_m = 1.0;
   double f_threshold = 0.2;
+  // Hysteresis (an extension): the APF switches off below this; unset, it is
+  // f_threshold, the paper's single threshold.
+  std::optional<double> f_threshold_off;
+  double f_threshold_off_value() const { return f_threshold_off ? *f_threshold_off : f_threshold; }
+  // How F_t becomes motion (planning/apf/supervisor.hpp, README "apf.command").
+  std::string command = "velocity_correction";  // velocity | velocity_correction | goal_point | correction
+  // Where Eqs. 3 and 6 are evaluated: at the LiDAR origin the cloud was seen
+  // from (q_o is the cluster point nearest that same origin), or at the
+  // centre of mass (the first wave's choice: biased downward, README).
+  std::string evaluate_at = "sensor";  // sensor | centre_of_mass
   std::string obstacle_point = "nearest";  // nearest | centroid
   double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
   double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, saturated at v_max (1: the paper's mapping)

@@ -146,24 +146,6 @@ TEST(Flight, ParseFaultAcceptsKindAtSecondsOnly) {
   }
 }
 
-TEST(Flight, SaturateVelocityPerAxisOrKeepingTheDirection) {
-  const Vec3 vmax(2.0, 2.0, 1.0);
-  // Inside the box: unchanged either way.
-  EXPECT_EQ(app::saturate_velocity(Vec3(1.0, -0.5, 0.2), vmax, false), Vec3(1.0, -0.5, 0.2));
-  EXPECT_EQ(app::saturate_velocity(Vec3(1.0, -0.5, 0.2), vmax, true), Vec3(1.0, -0.5, 0.2));
-  // The seed-7 forest case: F_t ~ (607, -1321) x gain 10.
-  const Vec3 v(6070.0, -13210.0, 0.0);
-  EXPECT_EQ(app::saturate_velocity(v, vmax, false), Vec3(2.0, -2.0, 0.0));  // turned to -45 deg
-  const Vec3 d = app::saturate_velocity(v, vmax, true);
-  EXPECT_DOUBLE_EQ(d.y(), -2.0);                        // the binding axis at its limit
-  EXPECT_NEAR(d.x(), 2.0 * 6070.0 / 13210.0, 1e-12);     // the direction kept
-  EXPECT_NEAR(std::atan2(d.y(), d.x()), std::atan2(v.y(), v.x()), 1e-12);
-  // The tightest axis binds (z has the smaller limit here).
-  const Vec3 z = app::saturate_velocity(Vec3(3.0, 0.0, -3.0), vmax, true);
-  EXPECT_DOUBLE_EQ(z.z(), -1.0);
-  EXPECT_DOUBLE_EQ(z.x(), 1.0);
-}
-
 // Paired regression on one generated forest (seed 7): the rotational field
 // swings the vehicle round a trunk; clipped per axis the command turns 45
 // deg back toward the trunk and the vehicle hits it, scaled as a whole it

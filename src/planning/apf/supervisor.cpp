@@ -1,0 +1,197 @@
+#include "planning/apf/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace apfsim::planning {
+
+bool parse_apf_command(const std::string& text, ApfCommand* out) {
+  if (text == "velocity") *out = ApfCommand::kVelocity;
+  else if (text == "velocity_correction") *out = ApfCommand::kVelocityCorrection;
+  else if (text == "goal_point") *out = ApfCommand::kGoalPoint;
+  else if (text == "correction") *out = ApfCommand::kCorrection;
+  else return false;
+  return true;
+}
+
+const char* apf_command_name(ApfCommand c) {
+  switch (c) {
+    case ApfCommand::kVelocity: return "velocity";
+    case ApfCommand::kVelocityCorrection: return "velocity_correction";
+    case ApfCommand::kGoalPoint: return "goal_point";
+    case ApfCommand::kCorrection: return "correction";
+  }
+  return "?";
+}
+
+Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, VelocitySaturation mode) {
+  if (mode == VelocitySaturation::kPerAxis) return v_W_mps.cwiseMax(-v_max_mps).cwiseMin(v_max_mps);
+  double scale = 1.0;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(v_W_mps[i]) > v_max_mps[i]) scale = std::min(scale, v_max_mps[i] / std::abs(v_W_mps[i]));
+  }
+  return scale * v_W_mps;
+}
+
+Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* trajectory, std::vector<double> offsets_s) {
+  auto bad = [](const std::string& m) { return Status::Error(Status::Code::kInvalidInput, "apf supervisor: " + m); };
+  if (trajectory == nullptr) return bad("no trajectory");
+  if (offsets_s.empty()) return bad("no reference offsets");
+  for (double t : offsets_s) {
+    if (!std::isfinite(t) || t < 0.0) return bad("reference offsets must be finite and >= 0");
+  }
+  if (!std::isfinite(c.velocity_gain) || c.velocity_gain < 0.0) return bad("velocity_gain must be finite and >= 0");
+  if (!c.v_max_mps.allFinite() || (c.v_max_mps.array() <= 0.0).any()) return bad("v_max must be positive");
+  if (!std::isfinite(c.f_threshold) || c.f_threshold <= 0.0) return bad("f_threshold must be > 0");
+  if (!std::isfinite(c.f_threshold_off) || c.f_threshold_off <= 0.0 || c.f_threshold_off > c.f_threshold) {
+    return bad("f_threshold_off must be in (0, f_threshold]");
+  }
+  if (!std::isfinite(c.min_altitude_m) || c.min_altitude_m < 0.0) return bad("min_altitude must be >= 0");
+  if (!std::isfinite(c.k_att_per_s) || !std::isfinite(c.att_max_mps)) return bad("attraction gains must be finite");
+  config_ = c;
+  trajectory_ = trajectory;
+  offsets_s_ = std::move(offsets_s);
+  base_.assign(offsets_s_.size(), Vec3::Zero());
+  reset();
+  return Status::Ok();
+}
+
+void ApfSupervisor::reset() {
+  last_ = SupervisorTick{};
+  was_active_ = false;
+}
+
+Vec3 ApfSupervisor::floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const {
+  Vec3 v = v_W_mps;
+  if (config_.ground && config_.min_altitude_m > 0.0 && v.z() < 0.0) {
+    // Descend at most room / 1 s: reach the floor no sooner than in 1 s,
+    // never pass it; at or below it, no descent. (The first wave's
+    // max(v_z, min(0, room)) was inverted: it allowed no descent above the
+    // floor and a descent below it; test FloorLimitsTheDescentToTheRoomLeft.)
+    const double room_m = std::max(0.0, p_virtual_W_m.z() - config_.min_altitude_m);
+    v.z() = std::max(v.z(), -room_m / 1.0);
+  }
+  return v;
+}
+
+Vec3 ApfSupervisor::floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const {
+  Vec3 o = offset_W_m;
+  if (config_.ground && config_.min_altitude_m > 0.0 && o.z() < 0.0) {
+    for (const Vec3& p : undisplaced) {
+      // The lowest the displaced sample may go: the floor, or the plan itself where it is lower.
+      const double lowest = std::min(config_.min_altitude_m, p.z());
+      o.z() = std::max(o.z(), lowest - p.z());
+    }
+    o.z() = std::min(o.z(), 0.0);
+  }
+  return o;
+}
+
+const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector<Vec3>* reference) {
+  SupervisorTick& k = last_;
+  const double t = in.t_s;
+  const Vec3& f_t = in.forces.f_t;
+  const double f_norm = f_t.allFinite() ? f_t.norm() : 0.0;
+
+  bool active = false;
+  if (config_.attraction) {
+    active = true;  // the classic APF: the field alone flies the vehicle
+  } else {
+    active = f_norm >= (was_active_ ? config_.f_threshold_off : config_.f_threshold);
+  }
+  k.switched_on = active && !was_active_;
+  k.switched_off = !active && was_active_;
+  if (k.switched_on) {
+    k.t_k_s = t;
+    k.t_o_s = 0.0;
+  } else if (active) {
+    k.t_o_s = t - k.t_k_s;
+  } else if (k.switched_off) {
+    k.t_o_s = t - k.t_k_s;  // the APF flew from t_k to t_k + t_o = t
+  }
+  k.active = active;
+  k.trajectory_time_s = t;  // the clock runs: on deactivation, x(t_k + t_o) = x(t)
+  k.v_cmd_W_mps.setZero();
+  k.offset_W_m.setZero();
+  k.goal_point_W_m.setZero();
+  was_active_ = active;
+
+  reference->resize(offsets_s_.size());
+  auto fill_planned = [&](std::vector<Vec3>* out) {
+    for (size_t i = 0; i < offsets_s_.size(); ++i) (*out)[i] = trajectory_->sample(t + offsets_s_[i]).p_W_m;
+  };
+  auto fill_velocity = [&](const Vec3& v) {
+    for (size_t i = 0; i < offsets_s_.size(); ++i) (*reference)[i] = in.p_virtual_W_m + v * offsets_s_[i];
+  };
+  const double gain = config_.velocity_gain;
+
+  if (!active) {
+    fill_planned(reference);
+    return k;
+  }
+  if (config_.attraction) {
+    const Vec3 f_att = attractive_force(in.q_W_m, in.goal_W_m, config_.k_att_per_s, config_.att_max_mps);
+    k.v_cmd_W_mps = floor_velocity(saturate_velocity(f_att + gain * f_t, config_.v_max_mps, config_.saturation),
+                                   in.p_virtual_W_m);
+    fill_velocity(k.v_cmd_W_mps);
+    return k;
+  }
+  switch (config_.command) {
+    case ApfCommand::kVelocity:
+      k.v_cmd_W_mps =
+          floor_velocity(saturate_velocity(gain * f_t, config_.v_max_mps, config_.saturation), in.p_virtual_W_m);
+      fill_velocity(k.v_cmd_W_mps);
+      break;
+    case ApfCommand::kVelocityCorrection: {
+      const Vec3 v_plan = trajectory_->sample(t).v_W_mps;
+      k.v_cmd_W_mps = floor_velocity(saturate_velocity(v_plan + gain * f_t, config_.v_max_mps, config_.saturation),
+                                     in.p_virtual_W_m);
+      fill_velocity(k.v_cmd_W_mps);
+      break;
+    }
+    case ApfCommand::kGoalPoint: {
+      std::fill(base_.begin(), base_.end(), in.q_W_m);
+      k.offset_W_m = floor_offset(gain * f_t, base_);
+      k.goal_point_W_m = in.q_W_m + k.offset_W_m;
+      std::fill(reference->begin(), reference->end(), k.goal_point_W_m);
+      break;
+    }
+    case ApfCommand::kCorrection:
+      fill_planned(&base_);
+      k.offset_W_m = floor_offset(gain * f_t, base_);
+      for (size_t i = 0; i < offsets_s_.size(); ++i) (*reference)[i] = base_[i] + k.offset_W_m;
+      break;
+  }
+  return k;
+}
+
+TrajectoryHeading::TrajectoryHeading(const Trajectory& trajectory, std::vector<Vec3> points)
+    : trajectory_(trajectory), points_(std::move(points)) {
+  double acc = 0;
+  chord_m_.push_back(0);
+  for (size_t i = 1; i < points_.size(); ++i) {
+    acc += (points_[i] - points_[i - 1]).norm();
+    chord_m_.push_back(acc);
+  }
+}
+
+double TrajectoryHeading::operator()(const TrajectoryPoint& planned, const Vec3& q_W_m) {
+  const Vec2 vxy = planned.v_W_mps.head<2>();
+  if (vxy.norm() > 1e-3) return std::atan2(vxy.y(), vxy.x());
+  if (points_.empty()) return last_rad_;
+  const double t_s = planned.t_s;
+  const double s = (t_s >= trajectory_.duration_s()) ? chord_m_.back() + 1 : trajectory_.s_at(t_s);
+  size_t k = points_.size() - 1;
+  for (size_t i = 1; i < points_.size(); ++i) {
+    if (chord_m_[i] > s + 1e-9) {
+      k = i;
+      break;
+    }
+  }
+  const Vec2 d = (points_[k] - q_W_m).head<2>();
+  if (d.norm() < 1e-6) return last_rad_;
+  last_rad_ = std::atan2(d.y(), d.x());
+  return last_rad_;
+}
+
+}  // namespace apfsim::planning
