@@ -1,7 +1,9 @@
 # apfsim_control: QP solver, MPC tracker, PID cascade and mixer. Eigen only.
 add_library(apfsim_control
   qp/dense_qp.cpp
+  mpc/chain_mpc.cpp
   mpc/mpc_tracker.cpp
+  mpc/yaw_tracker.cpp
   pid/position_controller.cpp
   pid/attitude_controller.cpp
   pid/pid_cascade.cpp

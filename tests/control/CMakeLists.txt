@@ -1,6 +1,7 @@
 add_executable(control_tests
   test_qp.cpp
   test_mpc.cpp
+  test_yaw_tracker.cpp
   test_mixer.cpp
   test_pid.cpp
   test_alloc.cpp

@@ -1,57 +1,24 @@
 // MPC trajectory tracker with a constant-snap virtual UAV (paper Sec. III-E,
 // Eq. 8; after the MRS UAV system's MPC tracker).
 //
-// Each axis (x, y, z) is an independent chain of four integrators with state
-// [p, v, a, j] and input snap s, discretised exactly for piecewise-constant
-// snap over a step h:
-//   p+ = p + v h + a h^2/2 + j h^3/6 + s h^4/24
-//   v+ = v + a h + j h^2/2 + s h^3/6
-//   a+ = a + j h + s h^2/2
-//   j+ = j + s h
-// The horizon has N steps: the first of dt_first_s (the 100 Hz control
-// period), the other N-1 of dt_rest_s. Predicted state i (i = 1..N) lies at
-// t + dt_first + (i-1) dt_rest, where the caller's reference sample i-1 is.
+// Each axis (x, y, z) is an independent ChainMpc (chain_mpc.hpp): a chain of
+// four integrators with state [p, v, a, j] and input snap, discretised
+// exactly, over a horizon of N steps (the first of dt_first_s, the other N-1
+// of dt_rest_s). Per axis: cost q_p (p - r)^2 + q_v (v - rv)^2 + q_a a^2 +
+// q_j j^2 + P s^2, hard boxes on v, a, j (at the predicted states and at
+// extra points on the grid the next ticks execute) and on snap, condensed to
+// a QP in the N inputs whose matrices are factored once in configure().
+// A hard QP that is infeasible (start outside the limits) is re-solved
+// softened (still Ok, last_softened()); a QP that fails (iteration limit,
+// not finite) gives a safe fallback setpoint and kNotConverged / kNonFinite.
+// chain_mpc.hpp has the derivations.
 //
-// Cost per axis (sum over i = 1..N, k = 0..N-1):
-//   q_p (p_i - r_i)^2 + q_v (v_i - rv_i)^2 + q_a a_i^2 + q_j j_i^2 + P w_k s_k^2
-// where w_k = dt_k / dt_rest_s when scale_input_weight_by_dt (default) so the
-// snap penalty approximates the time integral of s^2; without it the short
-// first step would be penalised 20x more than its influence and the applied
-// snap would be a small fraction of the planned one (sluggish tracking).
-// Hard constraints: |v_i| <= v_max, |a_i| <= a_max, |j_i| <= j_max on every
-// predicted state, |s_k| <= s_max on every input.
-//
-// Condensing: predicted states are X = Phi x0 + Gamma u, so the QP is in the
-// N inputs only. Its Hessian and constraint matrix depend on the config only;
-// configure() builds them and factors them (see qp/dense_qp.hpp) once. A tick
-// builds the gradient and bounds (O(N^2)) and runs the warm-started QP.
-//
-// Extra constraint points: the predicted states lie 0.2 s apart, but the
-// next ticks execute the start of the plan on the 10 ms grid. With the 0.2 s
-// grid alone the plan may cross a bound between samples or reach it with an
-// outward derivative, and a few ticks later the QP is infeasible. So v, a, j
-// are also constrained every 10 ms up to 0.21 s ("near" points, exactly the
-// states the next 20 ticks will output) and every 50 ms up to 1.21 s.
-//
-// Infeasibility (the initial state violates a limit, e.g. after reset(); or
-// the moving grid leaves no exact solution): the hard QP is then provably
-// infeasible and the tick re-solves a softened QP with six slacks >= 0, one
-// per quantity (v, a, j) for the near points and one for the others, with
-// L1 + L2 (exact) penalties, soft_penalty_near >> soft_penalty_far. The
-// setpoints the next ticks output therefore leave the limits only when the
-// dynamics force it (a start outside them), and come back as fast as the
-// snap bound allows; far-horizon slack absorbs grid effects. The softened
-// QP is always feasible. The tick still returns Ok (the setpoint is the
-// optimal, dynamically consistent one); last_softened() reports it.
-//
-// If the QP does not converge (iteration limit) or is not finite, the tick
-// returns kNotConverged / kNonFinite but still outputs a safe setpoint: the
-// snap the last successful plan had for the next step (0 after reset),
-// clipped to +-s_max, and the new v, a, j clamped to max(limit, |previous|)
-// (never pushed further out of bounds).
+// This class maps the world-frame references onto the three chains, stops
+// all of them on an invalid reference, and assembles the setpoint (the yaw
+// is copied through: see YawTracker for a yaw chain).
 #pragma once
 
-#include "control/qp/dense_qp.hpp"
+#include "control/mpc/chain_mpc.hpp"
 #include "core/types.hpp"
 
 #include <array>
@@ -71,7 +38,7 @@ struct MpcConfig {
   Vec3 q_acceleration = Vec3::Zero();        // on a^2                  [s^4/m^2]
   Vec3 q_jerk = Vec3::Zero();                // on j^2                  [s^6/m^2]
   Vec3 p_snap = Vec3::Constant(1e-4);        // on s^2 per dt_rest_s    [s^8/m^2]
-  bool scale_input_weight_by_dt = true;      // w_k = dt_k / dt_rest_s (see header)
+  bool scale_input_weight_by_dt = true;      // w_k = dt_k / dt_rest_s (see chain_mpc.hpp)
 
   // Box limits per axis (symmetric). v and a normally come from the scenario
   // (set_limits()). j and s suit a 9.5 kg, 1.2 m quad whose attitude loop has
@@ -156,43 +123,14 @@ class MpcTracker {
   static Eigen::Vector4d input_vector(double h);
 
  private:
-  struct Axis {
-    // Condensed model in the scaled inputs z (u_k = sigma_k z_k).
-    Eigen::MatrixXd Phi;     // 4N x 4 : predicted [p v a j] per step from x0
-    Eigen::MatrixXd Gamma;   // 4N x N : ... from z
-    Eigen::MatrixXd Gx;      // N x 4  : gradient term from x0
-    Eigen::MatrixXd Fp;      // N x N  : gradient term from position references
-    Eigen::MatrixXd Fv;      // N x N  : gradient term from velocity references
-    Eigen::MatrixXd PhiC;    // mc x 4 : constrained rows [v..; a..; j..] from x0
-    Eigen::VectorXd limit;   // mc     : per-row limit
-    Eigen::VectorXd zmax;    // N      : |z_k| <= zmax_k
-    DenseQpSolver hard, soft;
-    // Work vectors (sized in configure()).
-    Eigen::VectorXd g, lb, ub, lo, hi, rp, rv, cx;
-    Eigen::VectorXd gs, lbs, ubs, los, his;
-    QpResult res, res_soft;
-    Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
-    Eigen::VectorXd plan_z;  // last plan (scaled inputs)
-    double fallback_u = 0.0; // snap of the last successful plan for the next step
-  };
-
-  Status build_axis(int axis);
-  Status solve_axis(int axis, bool with_velocity, double* u0, bool* softened, int* iterations);
-
   MpcConfig config_;
   bool configured_ = false;
   int N_ = 0;
-  std::vector<double> dt_;     // step lengths
-  std::vector<double> sigma_;  // input scaling u = sigma z
-  std::vector<double> t_ref_;  // time of predicted state i+1 from now
-  Eigen::Matrix4d A0_ = Eigen::Matrix4d::Identity();
-  Eigen::Vector4d B0_ = Eigen::Vector4d::Zero();
-  std::array<Axis, 3> axes_;
+  std::array<ChainMpc, 3> chains_;  // x, y, z
   TrajectoryPoint state_;
   int last_iterations_ = 0;
   std::array<int, 3> axis_iterations_{{0, 0, 0}};
   bool last_softened_ = false;
-  std::vector<Vec3> hold_ref_;  // stop-in-place reference for invalid input
 };
 
 }  // namespace apfsim::control
