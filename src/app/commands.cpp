@@ -357,6 +357,19 @@ int cmd_generate(const VerbSpec& spec, const ParsedArgs& args) {
   return 0;
 }
 
+// --jobs J (1 to 4096) into *jobs; absent leaves it. False with *err set.
+bool jobs_option(const VerbSpec& spec, const ParsedArgs& args, int* jobs, std::string* err) {
+  if (!args.has("jobs")) return true;
+  const std::string j = args.get(spec, "jobs");
+  std::vector<std::uint64_t> v;
+  if (!parse_seed_list(j, &v, err) || v.size() != 1 || v[0] < 1 || v[0] > 4096) {
+    *err = "--jobs " + j + ": expected a whole number from 1 to 4096";
+    return false;
+  }
+  *jobs = static_cast<int>(v[0]);
+  return true;
+}
+
 int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   BatchOptions o;
   std::string err;
@@ -367,14 +380,7 @@ int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   if (!parse_method_list(args.get(spec, "methods"), &o.methods, &err)) return fail(err);
   if (!parse_seed_list(args.get(spec, "seeds"), &o.seeds, &err)) return fail(err);
   if (!parse_shard(args.get(spec, "shard"), &o.shard_k, &o.shard_n, &err)) return fail(err);
-  if (args.has("jobs")) {
-    const std::string j = args.get(spec, "jobs");
-    std::vector<std::uint64_t> v;
-    if (!parse_seed_list(j, &v, &err) || v.size() != 1 || v[0] < 1 || v[0] > 4096) {
-      return fail("--jobs " + j + ": expected a whole number from 1 to 4096");
-    }
-    o.jobs = static_cast<int>(v[0]);
-  }
+  if (!jobs_option(spec, args, &o.jobs, &err)) return fail(err);
   for (const auto& text : args.all("set")) {
     scenario::Override ov;
     if (!scenario::parse_override(text, &ov, &err)) return bad_input("apfsim: " + err);
@@ -413,14 +419,7 @@ int cmd_reproduce(const VerbSpec& spec, const ParsedArgs& args) {
     }
   }
   o.scenario_dir = args.has("scenarios") ? args.get(spec, "scenarios") : default_scenario_dir();
-  if (args.has("jobs")) {
-    const std::string j = args.get(spec, "jobs");
-    std::vector<std::uint64_t> v;
-    if (!parse_seed_list(j, &v, &err) || v.size() != 1 || v[0] < 1 || v[0] > 4096) {
-      return fail("--jobs " + j + ": expected a whole number from 1 to 4096");
-    }
-    o.jobs = static_cast<int>(v[0]);
-  }
+  if (!jobs_option(spec, args, &o.jobs, &err)) return fail(err);
   if (args.has("noise")) {
     const std::string text = args.get(spec, "noise");
     char* end = nullptr;

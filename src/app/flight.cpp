@@ -249,6 +249,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.sp_p_W_m = sp.p_W_m;
     row.sp_v_W_mps = sp.v_W_mps;
     row.sp_a_W_mps2 = sp.a_W_mps2;
+    row.sp_yaw_rad = sp.yaw_rad;
     row.plan_p_W_m = planned_now.p_W_m;
     row.p_W_m = x.p_W_m;
     row.v_W_mps = x.v_W_mps;

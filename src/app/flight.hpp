@@ -33,6 +33,7 @@ struct LogRow {
   double clearance_m = 0;   // NaN/inf-free: -1 when there are no obstacles
   double phi_rad = 0;       // trajectory heading used by the APF
   int mpc_status = 0;       // 0 ok, else Status::Code of the tick
+  double sp_yaw_rad = 0;    // the setpoint's heading (uav.yaw)
 };
 
 struct RunSummary {

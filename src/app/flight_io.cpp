@@ -51,7 +51,7 @@ std::string log_csv_header() {
          "sp_x_m,sp_y_m,sp_z_m,sp_vx_mps,sp_vy_mps,sp_vz_mps,sp_ax_mps2,sp_ay_mps2,sp_az_mps2,"
          "plan_x_m,plan_y_m,plan_z_m,"
          "f_rt_x,f_rt_y,f_rt_z,f_rr_x,f_rr_y,f_rr_z,f_t_x,f_t_y,f_t_z,f_t_norm,apf_active,clusters,"
-         "clearance_m,phi_rad,mpc_status\n";
+         "clearance_m,phi_rad,mpc_status,sp_yaw_rad\n";
 }
 
 namespace {
@@ -88,7 +88,9 @@ std::string log_csv_row(const LogRow& r) {
   s += std::to_string(r.clusters) + ",";
   put(&s, r.clearance_m);
   put(&s, r.phi_rad);
-  s += std::to_string(r.mpc_status) + "\n";
+  s += std::to_string(r.mpc_status) + ",";
+  std::snprintf(buf, sizeof buf, "%.6g\n", r.sp_yaw_rad);
+  s += buf;
   return s;
 }
 

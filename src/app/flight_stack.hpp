@@ -5,6 +5,7 @@
 
 #include "control/mixer/mixer.hpp"
 #include "control/mpc/mpc_tracker.hpp"
+#include "control/mpc/yaw_tracker.hpp"
 #include "control/pid/pid_cascade.hpp"
 #include "planning/toppra/trajectory.hpp"
 #include "scenario/scenario.hpp"
@@ -24,7 +25,8 @@ class FlightStack {
   void set_reference(const std::vector<Vec3>& ref_W_m);
   const std::vector<double>& reference_offsets_s() const { return offsets_s_; }
 
-  // One 100 Hz tick: MPC step, then the position loop on the new setpoint.
+  // One 100 Hz tick: MPC step, the yaw setpoint (uav.yaw), then the position
+  // loop on the new setpoint.
   Status tick_mpc(const VehicleState& state);
   // One physics-rate tick of the attitude loop and the mixer. A non-finite
   // input gives Status::Code::kNonFinite (and finite, safe rotor commands).
@@ -43,6 +45,12 @@ class FlightStack {
   control::MixerOutput mix_;
   double yaw_rad_ = 0.0;
   double control_dt_s_ = 0.01;
+  // uav.yaw: follow. The heading reference is the direction of the MPC
+  // setpoint's horizontal velocity, held below kFollowMinSpeed_mps.
+  static constexpr double kFollowMinSpeed_mps = 0.2;
+  bool yaw_follow_ = false;
+  control::YawTracker yaw_;
+  double heading_ref_rad_ = 0.0;
 };
 
 }  // namespace apfsim::app

@@ -567,6 +567,9 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     out->uav.start_yaw_rad = u.number("start_yaw", 0.0, -4 * kPi, 4 * kPi);
     out->uav.limits.v_max_mps = u.vec3("v_max", Vec3::Zero(), 0.0, 50.0, true, true);
     out->uav.limits.a_max_mps2 = u.vec3("a_max", Vec3::Zero(), 0.0, 50.0, true, true);
+    out->uav.yaw_mode = u.choice("yaw", out->uav.yaw_mode, {"fixed", "follow"});
+    out->uav.yaw_rate_max_radps = u.number("yaw_rate_max", out->uav.yaw_rate_max_radps, 0.0, 100.0, true);
+    out->uav.yaw_acc_max_radps2 = u.number("yaw_acc_max", out->uav.yaw_acc_max_radps2, 0.0, 1000.0, true);
     u.finish();
   }
   {
@@ -838,6 +841,9 @@ std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_t
   emit_vec(e, s.uav.limits.v_max_mps);
   e << YAML::Key << "a_max" << YAML::Value;
   emit_vec(e, s.uav.limits.a_max_mps2);
+  e << YAML::Key << "yaw" << YAML::Value << s.uav.yaw_mode;
+  e << YAML::Key << "yaw_rate_max" << YAML::Value << s.uav.yaw_rate_max_radps;
+  e << YAML::Key << "yaw_acc_max" << YAML::Value << s.uav.yaw_acc_max_radps2;
   e << YAML::EndMap;
   e << YAML::Key << "mission" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;

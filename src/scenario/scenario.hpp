@@ -20,6 +20,13 @@ struct UavSpec {
   Vec3 start_W_m = Vec3(0, 0, 2);
   double start_yaw_rad = 0.0;
   AxisLimits limits;         // v_max, a_max per axis
+  // Heading (the paper's state is [q, psi] with psi_dot_max, psi_ddot_max):
+  // `follow` turns the vehicle toward its commanded horizontal velocity
+  // through the MPC's yaw axis, within the two limits below; `fixed` keeps
+  // start_yaw (the first wave's behaviour).
+  std::string yaw_mode = "follow";   // fixed | follow
+  double yaw_rate_max_radps = 1.0;   // psi_dot_max (not given by the paper)
+  double yaw_acc_max_radps2 = 1.0;   // psi_ddot_max (not given by the paper)
 };
 
 struct MissionSpec {

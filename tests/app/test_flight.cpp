@@ -165,3 +165,63 @@ TEST(Flight, ForestSeed7DirectionSaturationShouldAvoid) {
   ASSERT_TRUE(r.summary.min_clearance_m.has_value());
   EXPECT_GT(*r.summary.min_clearance_m, 1.5);
 }
+
+// uav.yaw: follow (the paper's [q, psi] state): the heading turns toward the
+// commanded horizontal velocity within yaw_rate_max, so a sensor with a 90
+// deg field of view looks where the vehicle flies. Paired: with a fixed yaw
+// the same sensor looks along +x while the vehicle flies north past a pole
+// standing 2 m beside the path, and sees it only when it is abreast.
+namespace {
+
+scenario::Scenario narrow_fov_pole_north(const std::string& yaw_mode) {
+  const std::string yaml =
+      "name: narrow_fov\n"
+      "uav: {start: [0, 0, 2], v_max: [2, 2, 2], a_max: [1, 1, 1], yaw: " + yaw_mode +
+      ", yaw_rate_max: 0.5, yaw_acc_max: 0.5}\n"
+      "mission: {waypoints: [[0, 40, 2]]}\n"
+      "world: {obstacles: [{cylinder: {radius: 0.3, height: 6, xyz: [2, 20, 3]}}]}\n"
+      "sensor: {fov_h_deg: 90}\n"
+      "time_limit: 15\n";
+  scenario::Scenario s;
+  const Status st = scenario::load_scenario_from_string(yaml, test::source_path("tests/app/narrow_fov.yaml"), {}, &s);
+  EXPECT_TRUE(st.ok()) << st.message;
+  return s;
+}
+
+constexpr double kYawRateTol_radps = 1e-3;  // setpoint differences over one tick
+
+}  // namespace
+
+TEST(Flight, GivenNarrowFovAndYawFollowWhenFlyingNorthThenTheSensorLooksAhead) {
+  const auto s = narrow_fov_pole_north("follow");
+  const auto r = test::fly(s, app::Method::kModified);
+  double first_seen_y = 1e9;
+  for (size_t i = 1; i < r.log.size(); ++i) {
+    const auto& row = r.log[i];
+    const auto& prev = r.log[i - 1];
+    const double rate = std::abs(wrap_angle_rad(row.sp_yaw_rad - prev.sp_yaw_rad)) / (row.t_s - prev.t_s);
+    ASSERT_LE(rate, s.uav.yaw_rate_max_radps + kYawRateTol_radps) << row.t_s;
+    // The quarter turn takes at least (pi/2) / yaw_rate_max.
+    if (row.t_s < (kPi / 2) / s.uav.yaw_rate_max_radps) {
+      ASSERT_LT(row.sp_yaw_rad, kPi / 2 - 1e-3) << row.t_s;
+    }
+    if (std::abs(row.t_s - 5.0) < 1e-9) {
+      EXPECT_FALSE(row.apf_active);
+      EXPECT_NEAR(row.rpy_rad.z(), kPi / 2, 0.1) << "heading north at t = 5 s";
+    }
+    if (row.clusters > 0) first_seen_y = std::min(first_seen_y, row.p_W_m.y());
+  }
+  EXPECT_LT(first_seen_y, 12.0) << "the pole ahead was not seen 8 m before it";
+}
+
+TEST(Flight, GivenNarrowFovAndFixedYawWhenFlyingNorthThenThePoleIsSeenOnlyWhenAbreast) {
+  const auto s = narrow_fov_pole_north("fixed");
+  const auto r = test::fly(s, app::Method::kModified);
+  for (const auto& row : r.log) {
+    EXPECT_NEAR(row.sp_yaw_rad, 0.0, 1e-12);
+    // Bearing of the pole from +x is atan2(20 - y, 2) > 45 deg while y < 18 m.
+    if (row.p_W_m.y() < 17.0) {
+      ASSERT_EQ(row.clusters, 0) << "y = " << row.p_W_m.y();
+    }
+  }
+}
