@@ -8,8 +8,9 @@ description: >-
   overrides it), so every seed is a different world; each keeps 3 m clear
   around start and goal and has a free path for the vehicle (radius + 0.5 m).
   Paper Table I gains of scenario 1 (k_rt 153, k_rr 1720, v_max 2 m/s, d0
-  15 m, c_tolerance 1, F_threshold 0.2) and velocity_gain 10 as the paper
-  scenarios use.
+  15 m, c_tolerance 1, F_threshold 0.2), and the first wave's mapping of F_t
+  to motion (apf.command velocity with velocity_gain 10), kept so that
+  batches stay comparable with earlier ones.
 seed: 1
 uav:
   start: [0, 0, 2]

@@ -84,6 +84,7 @@ inline double wrap_angle_rad(double a) {
   const double two_pi = 2.0 * kPi;
   double r = std::fmod(a + kPi, two_pi);
   if (r < 0) r += two_pi;
+  if (r >= two_pi) r -= two_pi;  // a tiny negative r + 2 pi rounds up to 2 pi: that is -pi, not +pi
   return r - kPi;
 }
 
