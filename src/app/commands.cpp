@@ -8,6 +8,7 @@
 #include "app/reproduce.hpp"
 #include "app/sensing.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/schema.hpp"
 #include "sim/lidar/pcd_writer.hpp"
 
 #include <atomic>
@@ -503,6 +504,8 @@ const std::vector<VerbSpec>& verbs() {
         {"scenarios", "DIR", "the source tree's scenarios/", "folder holding s1_wall.yaml ... s5_experiment.yaml"},
         kSet,
         {"quiet", "", "", "no progress line on stderr"}}},
+      {"schema", "", "print the scenario reference as Markdown: every key with its type, unit, default, range and meaning",
+       0, 0, {}},
       {"merge", "DIR... --out DIR", "join batch directories (e.g. shards) into one: runs/, results.csv, report.md, report.png",
        1, 100000,
        {{"out", "DIR", "", "merged batch directory (required; may be one of the inputs)"},
@@ -522,6 +525,10 @@ int run_verb(const VerbSpec& spec, const ParsedArgs& args) {
   if (spec.name == "batch") return cmd_batch(spec, args);
   if (spec.name == "merge") return cmd_merge(spec, args);
   if (spec.name == "reproduce") return cmd_reproduce(spec, args);
+  if (spec.name == "schema") {
+    std::cout << scenario::schema_markdown();
+    return 0;
+  }
   return 2;
 }
 

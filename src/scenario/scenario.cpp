@@ -1,5 +1,6 @@
 #include "scenario/scenario.hpp"
 #include "scenario/random_world.hpp"
+#include "scenario/schema.hpp"
 #include "scenario/yaml_section.hpp"
 
 #include "sim/clearance.hpp"
@@ -520,6 +521,41 @@ Status load_vehicle_quietly(const std::string& urdf, sim::VehicleModel* vehicle)
 #endif
 }
 
+// Reads the plain keys of one section (scenario/schema.hpp) in table order.
+void read_keys(Section& sec, const std::string& section, Scenario* out) {
+  using Kind = KeySpec::Kind;
+  for (const KeySpec* k : section_keys(section)) {
+    switch (k->kind) {
+      case Kind::kNumber:
+        k->set(*out, sec.number(k->key, std::get<double>(k->get(*out)), k->lo, k->hi, k->lo_open, k->required));
+        break;
+      case Kind::kOptionalNumber:
+        if (sec.has(k->key)) {
+          k->set(*out, std::optional<double>(sec.number(k->key, 0.0, k->lo, k->hi, k->lo_open)));
+        }
+        break;
+      case Kind::kInteger:
+        k->set(*out, sec.integer(k->key, std::get<std::int64_t>(k->get(*out)), static_cast<std::int64_t>(k->lo),
+                                 static_cast<std::int64_t>(k->hi), k->required));
+        break;
+      case Kind::kBool:
+        k->set(*out, sec.boolean(k->key, std::get<bool>(k->get(*out))));
+        break;
+      case Kind::kString:
+        k->set(*out, sec.str(k->key, std::get<std::string>(k->get(*out)), k->required));
+        break;
+      case Kind::kChoice:
+        k->set(*out, sec.choice(k->key, std::get<std::string>(k->get(*out)), k->choices));
+        break;
+      case Kind::kVec3:
+        k->set(*out, sec.vec3(k->key, std::get<Vec3>(k->get(*out)), k->lo, k->hi, k->lo_open, k->required));
+        break;
+      case Kind::kCustom:
+        break;  // read by the section's own code
+    }
+  }
+}
+
 void load_impl(const std::string& text, const std::string& path, const std::vector<Override>& overrides,
                Scenario* out) {
   *out = Scenario{};
@@ -550,9 +586,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
                   [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; })) {
     top.fail("name", "must not contain control characters, got '" + shown(out->name) + "'");
   }
-  out->description = top.str("description", "");
-  out->seed = static_cast<std::uint64_t>(top.integer("seed", 1, 0, (std::int64_t{1} << 53)));
-  if (top.has("time_limit")) out->time_limit_s = top.number("time_limit", 0.0, 0.0, 1e6, true);
+  read_keys(top, "", out);
 
   {
     Section u = top.section("uav", true);
@@ -563,13 +597,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     } else {
       out->uav.urdf = sim::default_urdf_path();
     }
-    out->uav.start_W_m = u.vec3("start", Vec3::Zero(), -kMaxCoordinate_m, kMaxCoordinate_m, false, true);
-    out->uav.start_yaw_rad = u.number("start_yaw", 0.0, -4 * kPi, 4 * kPi);
-    out->uav.limits.v_max_mps = u.vec3("v_max", Vec3::Zero(), 0.0, 50.0, true, true);
-    out->uav.limits.a_max_mps2 = u.vec3("a_max", Vec3::Zero(), 0.0, 50.0, true, true);
-    out->uav.yaw_mode = u.choice("yaw", out->uav.yaw_mode, {"fixed", "follow"});
-    out->uav.yaw_rate_max_radps = u.number("yaw_rate_max", out->uav.yaw_rate_max_radps, 0.0, 100.0, true);
-    out->uav.yaw_acc_max_radps2 = u.number("yaw_acc_max", out->uav.yaw_acc_max_radps2, 0.0, 1000.0, true);
+    read_keys(u, "uav", out);
     u.finish();
   }
   {
@@ -584,12 +612,12 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
       out->mission.waypoints_W_m.push_back(
           m.check_vec3(key + "[" + std::to_string(i) + "]", w[i], -kMaxCoordinate_m, kMaxCoordinate_m, false));
     }
-    out->mission.goal_tolerance_m = m.number("goal_tolerance", 0.5, 0.0, 100.0, true);
+    read_keys(m, "mission", out);
     m.finish();
   }
   {
     Section w = top.section("world");
-    out->ground = w.boolean("ground", true);
+    read_keys(w, "world", out);
     const YAML::Node obs = w.raw("obstacles");
     if (obs && !obs.IsNull()) {
       const std::string key = w.key("obstacles");
@@ -628,14 +656,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
   {
     Section s = top.section("sensor");
     auto& o = out->sensor;
-    o.enabled = s.boolean("enabled", true);
-    o.range_max_m = s.number("range_max", o.range_max_m, 0.0, 1000.0, true);
-    o.fov_h_deg = s.number("fov_h_deg", o.fov_h_deg, 0.0, 360.0, true);
-    o.fov_v_deg = s.number("fov_v_deg", o.fov_v_deg, 0.0, 180.0, false);
-    o.channels = static_cast<int>(s.integer("channels", o.channels, 1, 1024));
-    o.azimuth_step_deg = s.number("azimuth_step_deg", o.azimuth_step_deg, 0.0, 360.0, true);
-    o.rate_hz = s.number("rate_hz", o.rate_hz, 0.0, 100.0, true);
-    o.noise_std_m = s.number("noise_std", o.noise_std_m, 0.0, 10.0);
+    read_keys(s, "sensor", out);
     if (o.channels > 1 && o.fov_v_deg <= 0.0) s.fail(s.key("fov_v_deg"), "must be > 0 with more than one channel");
     const double rays = o.channels * std::ceil(o.fov_h_deg / o.azimuth_step_deg);
     if (rays > 4e6) s.fail(s.key("azimuth_step_deg"), "scan would have more than 4 million rays");
@@ -644,46 +665,24 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
   {
     Section a = top.section("apf");
     auto& o = out->apf;
-    o.k_rt = a.number("k_rt", o.k_rt, 0.0, 1e9);
-    o.k_rr = a.number("k_rr", o.k_rr, 0.0, 1e9);
-    o.d0_m = a.number("d0", o.d0_m, 0.0, 1000.0, true);
-    o.cluster_tolerance_m = a.number("cluster_tolerance", o.cluster_tolerance_m, 0.0, 100.0, true);
-    o.f_threshold = a.number("f_threshold", o.f_threshold, 0.0, 1e9, true);
-    if (a.has("f_threshold_off")) {
-      o.f_threshold_off = a.number("f_threshold_off", o.f_threshold, 0.0, 1e9, true);
-      if (*o.f_threshold_off > o.f_threshold) {
-        a.fail(a.key("f_threshold_off"), "must be <= apf.f_threshold (" + fmt(o.f_threshold) + "), got " +
-                                             fmt(*o.f_threshold_off));
-      }
+    read_keys(a, "apf", out);
+    if (o.f_threshold_off && *o.f_threshold_off > o.f_threshold) {
+      a.fail(a.key("f_threshold_off"), "must be <= apf.f_threshold (" + fmt(o.f_threshold) + "), got " +
+                                           fmt(*o.f_threshold_off));
     }
-    o.command = a.choice("command", o.command, {"velocity", "velocity_correction", "goal_point", "correction"});
-    o.evaluate_at = a.choice("evaluate_at", o.evaluate_at, {"sensor", "centre_of_mass"});
-    o.obstacle_point = a.choice("obstacle_point", o.obstacle_point, {"nearest", "centroid"});
-    o.d_min_m = a.number("d_min", o.d_min_m, 0.0, 10.0, true);
-    o.velocity_gain = a.number("velocity_gain", o.velocity_gain, 0.0, 1e6, true);
-    o.velocity_saturation = a.choice("velocity_saturation", o.velocity_saturation, {"per_axis", "direction"});
-    o.min_altitude_m = a.number("min_altitude", o.min_altitude_m, 0.0, 1e4);
-    o.k_att = a.number("k_att", o.k_att, 0.0, 1e6);
-    o.att_max_mps = a.number("att_max", o.att_max_mps, 0.0, 100.0, true);
     a.finish();
   }
   {
     Section p = top.section("perception");
     auto& o = out->perception;
-    o.backend = p.choice("backend", o.backend, {"fast", "pcl"});
-    o.ground_height_m = p.number("ground_height", o.ground_height_m, 0.0, 100.0);
-    o.voxel_m = p.number("voxel", o.voxel_m, 0.0, 10.0);
-    o.min_points = static_cast<int>(p.integer("min_points", o.min_points, 1, 100000000));
-    o.max_points = static_cast<int>(p.integer("max_points", o.max_points, 1, 100000000));
+    read_keys(p, "perception", out);
     if (o.max_points < o.min_points) p.fail(p.key("max_points"), "must be >= perception.min_points");
     p.finish();
   }
   {
     Section s = top.section("sim");
     auto& o = out->sim;
-    o.physics_rate_hz = s.number("physics_rate_hz", o.physics_rate_hz, 0.0, 100000.0, true);
-    o.control_rate_hz = s.number("control_rate_hz", o.control_rate_hz, 0.0, 10000.0, true);
-    o.raycaster = s.choice("raycaster", o.raycaster, {"embree", "bullet"});
+    read_keys(s, "sim", out);
     const double ratio = o.physics_rate_hz / o.control_rate_hz;
     if (std::abs(ratio - std::round(ratio)) > 1e-9 || std::round(ratio) < 1) {
       s.fail(s.key("physics_rate_hz"), "must be an integer multiple of sim.control_rate_hz (" +
@@ -699,14 +698,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
   {
     Section m = top.section("mpc");
     auto& o = out->mpc;
-    o.horizon = static_cast<int>(m.integer("horizon", o.horizon, 2, 200));
-    o.dt_first_s = m.number("dt_first", o.dt_first_s, 0.0, 1.0, true);
-    o.dt_rest_s = m.number("dt_rest", o.dt_rest_s, 0.0, 5.0, true);
-    o.q_position = m.number("q_position", o.q_position, 0.0, 1e9, true);
-    o.q_velocity = m.number("q_velocity", o.q_velocity, 0.0, 1e9);
-    o.r_snap = m.number("r_snap", o.r_snap, 0.0, 1e9, true);
-    o.j_max_mps3 = m.vec3("j_max", o.j_max_mps3, 0.0, 1e4, true);
-    o.s_max_mps4 = m.vec3("s_max", o.s_max_mps4, 0.0, 1e5, true);
+    read_keys(m, "mpc", out);
     m.finish();
     if (std::abs(o.dt_first_s - 1.0 / out->sim.control_rate_hz) > 1e-9) {
       m.fail(m.key("dt_first"), "must equal the control period 1/sim.control_rate_hz = " +
@@ -822,37 +814,32 @@ Status load_scenario_from_string(const std::string& text, const std::string& vir
   return guarded(virtual_path, [&] { load_impl(text, virtual_path, overrides, out); });
 }
 
-std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_time_limit_s) {
-  YAML::Emitter e;
-  e.SetDoublePrecision(15);
-  e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << s.name;
-  e << YAML::Key << "description" << YAML::Value << s.description;
-  e << YAML::Key << "seed" << YAML::Value << s.seed;
-  if (resolved_time_limit_s || s.time_limit_s) {
-    e << YAML::Key << "time_limit" << YAML::Value << (s.time_limit_s ? *s.time_limit_s : *resolved_time_limit_s);
+namespace {
+
+void emit_value(YAML::Emitter& e, const KeySpec::Value& v) {
+  if (const double* d = std::get_if<double>(&v)) e << *d;
+  else if (const std::int64_t* i = std::get_if<std::int64_t>(&v)) e << *i;
+  else if (const bool* f = std::get_if<bool>(&v)) e << *f;
+  else if (const std::string* t = std::get_if<std::string>(&v)) e << *t;
+  else if (const Vec3* p = std::get_if<Vec3>(&v)) emit_vec(e, *p);
+  else if (const auto* o = std::get_if<std::optional<double>>(&v)) {
+    if (*o) e << **o; else e << YAML::Null;
   }
-  e << YAML::Key << "uav" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "urdf" << YAML::Value << s.uav.urdf;
-  e << YAML::Key << "start" << YAML::Value;
-  emit_vec(e, s.uav.start_W_m);
-  e << YAML::Key << "start_yaw" << YAML::Value << s.uav.start_yaw_rad;
-  e << YAML::Key << "v_max" << YAML::Value;
-  emit_vec(e, s.uav.limits.v_max_mps);
-  e << YAML::Key << "a_max" << YAML::Value;
-  emit_vec(e, s.uav.limits.a_max_mps2);
-  e << YAML::Key << "yaw" << YAML::Value << s.uav.yaw_mode;
-  e << YAML::Key << "yaw_rate_max" << YAML::Value << s.uav.yaw_rate_max_radps;
-  e << YAML::Key << "yaw_acc_max" << YAML::Value << s.uav.yaw_acc_max_radps2;
-  e << YAML::EndMap;
-  e << YAML::Key << "mission" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
-  for (const auto& w : s.mission.waypoints_W_m) emit_vec(e, w);
-  e << YAML::EndSeq;
-  e << YAML::Key << "goal_tolerance" << YAML::Value << s.mission.goal_tolerance_m;
-  e << YAML::EndMap;
-  e << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "ground" << YAML::Value << s.ground;
+}
+
+// Writes the plain keys of one section (scenario/schema.hpp) in table order;
+// an optional key without a value and without a resolved form is left out.
+void emit_keys(YAML::Emitter& e, const Scenario& s, const std::string& section) {
+  for (const KeySpec* k : section_keys(section)) {
+    if (k->kind == KeySpec::Kind::kCustom) continue;
+    const KeySpec::Value v = k->resolved ? k->resolved(s) : k->get(s);
+    if (const auto* o = std::get_if<std::optional<double>>(&v); o != nullptr && !*o) continue;
+    e << YAML::Key << k->key << YAML::Value;
+    emit_value(e, v);
+  }
+}
+
+void emit_obstacles(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (const auto& o : s.obstacles) {
     const Vec3 xyz = o.shape.X_WS.translation();
@@ -880,62 +867,39 @@ std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_t
     emit_vec(e, o.rpy_rad);
     e << YAML::EndMap << YAML::EndMap;
   }
-  e << YAML::EndSeq << YAML::EndMap;
-  const auto& se = s.sensor;
-  e << YAML::Key << "sensor" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "enabled" << YAML::Value << se.enabled;
-  e << YAML::Key << "range_max" << YAML::Value << se.range_max_m;
-  e << YAML::Key << "fov_h_deg" << YAML::Value << se.fov_h_deg;
-  e << YAML::Key << "fov_v_deg" << YAML::Value << se.fov_v_deg;
-  e << YAML::Key << "channels" << YAML::Value << se.channels;
-  e << YAML::Key << "azimuth_step_deg" << YAML::Value << se.azimuth_step_deg;
-  e << YAML::Key << "rate_hz" << YAML::Value << se.rate_hz;
-  e << YAML::Key << "noise_std" << YAML::Value << se.noise_std_m;
+  e << YAML::EndSeq;
+}
+
+}  // namespace
+
+std::string to_resolved_yaml(const Scenario& s, std::optional<double> resolved_time_limit_s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(15);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  emit_keys(e, s, "");  // description, seed, and time_limit when the file sets it
+  if (!s.time_limit_s && resolved_time_limit_s) {
+    e << YAML::Key << "time_limit" << YAML::Value << *resolved_time_limit_s;  // the default, resolved
+  }
+  e << YAML::Key << "uav" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "urdf" << YAML::Value << s.uav.urdf;
+  emit_keys(e, s, "uav");
   e << YAML::EndMap;
-  const auto& a = s.apf;
-  e << YAML::Key << "apf" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "k_rt" << YAML::Value << a.k_rt;
-  e << YAML::Key << "k_rr" << YAML::Value << a.k_rr;
-  e << YAML::Key << "d0" << YAML::Value << a.d0_m;
-  e << YAML::Key << "cluster_tolerance" << YAML::Value << a.cluster_tolerance_m;
-  e << YAML::Key << "f_threshold" << YAML::Value << a.f_threshold;
-  e << YAML::Key << "f_threshold_off" << YAML::Value << a.f_threshold_off_value();
-  e << YAML::Key << "command" << YAML::Value << a.command;
-  e << YAML::Key << "evaluate_at" << YAML::Value << a.evaluate_at;
-  e << YAML::Key << "obstacle_point" << YAML::Value << a.obstacle_point;
-  e << YAML::Key << "d_min" << YAML::Value << a.d_min_m;
-  e << YAML::Key << "velocity_gain" << YAML::Value << a.velocity_gain;
-  e << YAML::Key << "velocity_saturation" << YAML::Value << a.velocity_saturation;
-  e << YAML::Key << "min_altitude" << YAML::Value << a.min_altitude_m;
-  e << YAML::Key << "k_att" << YAML::Value << a.k_att;
-  e << YAML::Key << "att_max" << YAML::Value << a.att_max_mps;
+  e << YAML::Key << "mission" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : s.mission.waypoints_W_m) emit_vec(e, w);
+  e << YAML::EndSeq;
+  emit_keys(e, s, "mission");
   e << YAML::EndMap;
-  const auto& p = s.perception;
-  e << YAML::Key << "perception" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "backend" << YAML::Value << p.backend;
-  e << YAML::Key << "ground_height" << YAML::Value << p.ground_height_m;
-  e << YAML::Key << "voxel" << YAML::Value << p.voxel_m;
-  e << YAML::Key << "min_points" << YAML::Value << p.min_points;
-  e << YAML::Key << "max_points" << YAML::Value << p.max_points;
+  e << YAML::Key << "world" << YAML::Value << YAML::BeginMap;
+  emit_keys(e, s, "world");
+  emit_obstacles(e, s);
   e << YAML::EndMap;
-  e << YAML::Key << "sim" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "physics_rate_hz" << YAML::Value << s.sim.physics_rate_hz;
-  e << YAML::Key << "control_rate_hz" << YAML::Value << s.sim.control_rate_hz;
-  e << YAML::Key << "raycaster" << YAML::Value << s.sim.raycaster;
-  e << YAML::EndMap;
-  const auto& m = s.mpc;
-  e << YAML::Key << "mpc" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "horizon" << YAML::Value << m.horizon;
-  e << YAML::Key << "dt_first" << YAML::Value << m.dt_first_s;
-  e << YAML::Key << "dt_rest" << YAML::Value << m.dt_rest_s;
-  e << YAML::Key << "q_position" << YAML::Value << m.q_position;
-  e << YAML::Key << "q_velocity" << YAML::Value << m.q_velocity;
-  e << YAML::Key << "r_snap" << YAML::Value << m.r_snap;
-  e << YAML::Key << "j_max" << YAML::Value;
-  emit_vec(e, m.j_max_mps3);
-  e << YAML::Key << "s_max" << YAML::Value;
-  emit_vec(e, m.s_max_mps4);
-  e << YAML::EndMap;
+  for (const char* section : {"sensor", "apf", "perception", "sim", "mpc"}) {
+    e << YAML::Key << section << YAML::Value << YAML::BeginMap;
+    emit_keys(e, s, section);
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

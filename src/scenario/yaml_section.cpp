@@ -2,6 +2,7 @@
 #include "scenario/text_util.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -147,6 +148,18 @@ std::int64_t Section::integer(const std::string& k, std::int64_t def, std::int64
   const YAML::Node n = node_[k];
   const double v = check_number(key(k), n, static_cast<double>(lo), static_cast<double>(hi), false);
   if (std::floor(v) != v) fail(key(k), "expected a whole number, got " + shown(n.Scalar()));
+  // Written as digits, the integer is read exactly: as a double, 2^53 + 1
+  // rounds to 2^53 and would pass the range check as another number
+  // (test Schema.GivenEachNumberKeyWhenSetBeyondItsRangeThenOneLineNamingTheKey).
+  const std::string& text = n.Scalar();
+  std::int64_t exact = 0;
+  const char* first = text.data() + (text.size() > 1 && text[0] == '+' ? 1 : 0);
+  const auto [end, ec] = std::from_chars(first, text.data() + text.size(), exact);
+  if (end == text.data() + text.size()) {
+    if (ec != std::errc() || exact > hi) fail(key(k), "must be <= " + std::to_string(hi) + ", got " + shown(text));
+    if (exact < lo) fail(key(k), "must be >= " + std::to_string(lo) + ", got " + shown(text));
+    return exact;
+  }
   return static_cast<std::int64_t>(v);
 }
 

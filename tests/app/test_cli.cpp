@@ -201,3 +201,21 @@ static void expect_signal_ends_run_as_interrupted(const std::string& signal) {
 
 TEST(Cli, SigintEndsTheRunCleanlyAsInterrupted) { expect_signal_ends_run_as_interrupted("INT"); }
 TEST(Cli, SigtermEndsTheRunCleanlyAsInterrupted) { expect_signal_ends_run_as_interrupted("TERM"); }
+
+// The README's key table is `apfsim schema`'s output (issue: one schema):
+// the table the loader validates with is the one users read.
+TEST(Cli, SchemaPrintsTheReadmeKeyTable) {
+  const auto r = test::run_cli("schema");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string readme = test::slurp(test::source_path("README.md"));
+  const std::string begin = "<!-- apfsim schema: begin -->\n", end = "<!-- apfsim schema: end -->";
+  const size_t a = readme.find(begin), b = readme.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), r.out)
+      << "README.md's key table differs from `apfsim schema`: paste its output between the markers";
+  // Every key the loader accepts is in it, e.g. the newest ones.
+  for (const char* key : {"`apf.command`", "`apf.evaluate_at`", "`uav.yaw`", "`mpc.s_max`", "`world.random`"}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  }
+}

@@ -1,0 +1,58 @@
+// The scenario schema: every key of a scenario file declared once, with its
+// type, unit, range and meaning; its default is the value the Scenario
+// struct holds when default-constructed (scenario.hpp), so defaults are
+// written in one place. The loader reads and validates the plain keys from
+// this table, to_resolved_yaml writes them from it, and `apfsim schema`
+// prints it as the Markdown reference that README.md carries.
+//
+// Keys whose value is a structure (uav.urdf with its path resolution,
+// mission.waypoints, world.obstacles, world.random, name) are listed here
+// for the reference (kind kCustom) and read and written by their own code.
+#pragma once
+
+#include "scenario/scenario.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace apfsim::scenario {
+
+struct KeySpec {
+  enum class Kind { kNumber, kInteger, kBool, kString, kChoice, kVec3, kOptionalNumber, kCustom };
+  using Value = std::variant<double, std::int64_t, bool, std::string, Vec3, std::optional<double>>;
+
+  std::string section;  // "apf"; "" at the top level
+  std::string key;      // "k_rt"
+  Kind kind = Kind::kNumber;
+  std::string unit;     // "m", "m/s", "" for none
+  double lo = 0.0, hi = 0.0;  // numbers, integers and each element of a vec3
+  bool lo_open = false;       // (lo, hi] instead of [lo, hi]
+  bool required = false;
+  std::vector<std::string> choices;  // kChoice
+  std::string meaning;               // one line
+  std::string type_doc;              // kCustom: the type as documented
+  std::string default_doc;           // overrides the printed default ("" = from the struct)
+
+  std::function<Value(const Scenario&)> get;       // not for kCustom
+  std::function<void(Scenario&, const Value&)> set;  // not for kCustom
+  // The value written to scenario.resolved.yaml when it is not get() (e.g.
+  // an optional key whose default follows another key).
+  std::function<Value(const Scenario&)> resolved;
+
+  std::string path() const { return section.empty() ? key : section + "." + key; }
+};
+
+// Every key, in file order (the order of scenario.resolved.yaml).
+const std::vector<KeySpec>& scenario_keys();
+
+// The keys of one section (by pointer, in order).
+std::vector<const KeySpec*> section_keys(const std::string& section);
+
+// The reference as a Markdown table: key, type, unit, default, range, meaning.
+std::string schema_markdown();
+
+}  // namespace apfsim::scenario
