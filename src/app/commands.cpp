@@ -284,7 +284,7 @@ int cmd_scan(const VerbSpec& spec, const ParsedArgs& args) {
   if (!args.has("out")) return bad_input("apfsim scan: --out DIR is required");
   const std::string dir = args.get(spec, "out");
   scenario::Scenario blind = s;
-  blind.sim.raycaster = (s.sim.raycaster == "bullet") ? "embree" : s.sim.raycaster;  // no physics world here
+  blind.sim.raycaster = scenario::RayCasterKind::kEmbree;  // no physics world here
   std::unique_ptr<Sensing> sensing;
   if (Status st = Sensing::create(blind, nullptr, &sensing); !st.ok()) return bad_input(s.path + ": " + st.message);
   const Mat3 R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();

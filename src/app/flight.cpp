@@ -78,17 +78,15 @@ planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   p.d0_m = s.apf.d0_m;
   p.f_threshold = s.apf.f_threshold;
   p.d_min_m = s.apf.d_min_m;
-  p.obstacle_point = s.apf.obstacle_point == "centroid" ? planning::ApfParams::ObstaclePoint::kCentroid
-                                                        : planning::ApfParams::ObstaclePoint::kNearest;
+  p.obstacle_point = s.apf.obstacle_point;
   return p;
 }
 
 planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method m) {
   planning::SupervisorConfig c;
-  planning::parse_apf_command(s.apf.command, &c.command);
+  c.command = s.apf.command;
   c.velocity_gain = s.apf.velocity_gain;
-  c.saturation = s.apf.velocity_saturation == "direction" ? planning::VelocitySaturation::kDirection
-                                                          : planning::VelocitySaturation::kPerAxis;
+  c.saturation = s.apf.velocity_saturation;
   c.v_max_mps = s.uav.limits.v_max_mps;
   c.f_threshold = s.apf.f_threshold;
   c.f_threshold_off = s.apf.f_threshold_off_value();
@@ -218,7 +216,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.t_s = t;
     const TrajectoryPoint planned_now = traj.sample(t);
     const double phi = heading(planned_now, x.p_W_m);
-    const Vec3 q_apf = s.apf.evaluate_at == "centre_of_mass"
+    const Vec3 q_apf = s.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
                            ? x.p_W_m
                            : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle.params.p_B_lidar_m);
     const planning::ApfForces f = planning::compute_repulsive_forces(q_apf, phi, obstacles, apf);

@@ -16,7 +16,7 @@ Status FlightStack::configure(const scenario::Scenario& s, const VehicleParams& 
   mc.j_max_mps3 = s.mpc.j_max_mps3;
   mc.s_max_mps4 = s.mpc.s_max_mps4;
   if (Status st = mpc_.configure(mc); !st.ok()) return Status::Error(st.code, "mpc: " + st.message);
-  yaw_follow_ = s.uav.yaw_mode == "follow";
+  yaw_follow_ = s.uav.yaw_mode == scenario::YawMode::kFollow;
   if (yaw_follow_) {
     control::YawTrackerConfig yc;
     yc.horizon = s.mpc.horizon;

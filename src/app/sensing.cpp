@@ -35,7 +35,7 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
   auto sensing = std::unique_ptr<Sensing>(new Sensing());
   try {
     std::shared_ptr<sim::RayCaster> caster;
-    if (s.sim.raycaster == "bullet") {
+    if (s.sim.raycaster == scenario::RayCasterKind::kBullet) {
       if (physics == nullptr) return Status::Error(Status::Code::kInvalidInput, "bullet ray caster needs the physics world");
       sim::BulletRayCaster::Options o;
       o.ignore = physics->vehicle_object();
@@ -48,8 +48,7 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
     return Status::Error(Status::Code::kInvalidInput, std::string("sensor: ") + e.what());
   }
   sensing->clustering_ = clustering_config(s);
-  sensing->backend_ =
-      s.perception.backend == "pcl" ? perception::ClusteringBackend::kPcl : perception::ClusteringBackend::kFast;
+  sensing->backend_ = s.perception.backend;
   // The sensor's noise stream is its own, derived from the scenario seed.
   sensing->rng_.seed(s.seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
   *out = std::move(sensing);

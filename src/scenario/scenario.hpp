@@ -5,6 +5,9 @@
 
 #include "core/geometry.hpp"
 #include "core/types.hpp"
+#include "perception/clustering.hpp"
+#include "planning/apf/apf_forces.hpp"
+#include "planning/apf/supervisor.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +16,14 @@
 #include <vector>
 
 namespace apfsim::scenario {
+
+// The choice keys as the program sees them: enums, parsed once at load from
+// the names in scenario/schema.cpp (the only place they are spelled).
+enum class YawMode { kFixed, kFollow };                 // uav.yaw
+enum class ForcePoint { kSensor, kCentreOfMass };       // apf.evaluate_at
+enum class RayCasterKind { kEmbree, kBullet };          // sim.raycaster
+using ObstaclePoint = planning::ApfParams::ObstaclePoint;  // apf.obstacle_point
+using ClusteringBackend = perception::ClusteringBackend;   // perception.backend
 
 struct UavSpec {
   std::string urdf;          // resolved absolute path; default: built-in Kopterworx
@@ -24,7 +35,7 @@ struct UavSpec {
   // `follow` turns the vehicle toward its commanded horizontal velocity
   // through the MPC's yaw axis, within the two limits below; `fixed` keeps
   // start_yaw (the first wave's behaviour).
-  std::string yaw_mode = "follow";   // fixed | follow
+  YawMode yaw_mode = YawMode::kFollow;
   double yaw_rate_max_radps = 1.0;   // psi_dot_max (not given by the paper)
   double yaw_acc_max_radps2 = 1.0;   // psi_ddot_max (not given by the paper)
 };
@@ -63,25 +74,25 @@ struct ApfSpec {
   std::optional<double> f_threshold_off;
   double f_threshold_off_value() const { return f_threshold_off ? *f_threshold_off : f_threshold; }
   // How F_t becomes motion (planning/apf/supervisor.hpp, README "apf.command").
-  std::string command = "velocity_correction";  // velocity | velocity_correction | goal_point | correction
+  planning::ApfCommand command = planning::ApfCommand::kVelocityCorrection;
   // Where Eqs. 3 and 6 are evaluated: at the LiDAR origin the cloud was seen
   // from (q_o is the cluster point nearest that same origin), or at the
   // centre of mass (the first wave's choice: biased downward, README).
-  std::string evaluate_at = "sensor";  // sensor | centre_of_mass
-  std::string obstacle_point = "nearest";  // nearest | centroid
+  ForcePoint evaluate_at = ForcePoint::kSensor;
+  ObstaclePoint obstacle_point = ObstaclePoint::kNearest;
   double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
   double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, saturated at v_max (1: the paper's mapping)
   // How gain * F_t is brought inside the v_max box: per_axis clips each
   // axis (the direction can turn by up to 45 deg); direction scales the
   // whole vector, keeping the direction F_t points in.
-  std::string velocity_saturation = "per_axis";  // per_axis | direction
+  planning::VelocitySaturation velocity_saturation = planning::VelocitySaturation::kPerAxis;
   double min_altitude_m = 1.0;  // the APF never commands a descent below this height (the ground is not a cluster)
   double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
   double att_max_mps = 2.0;  // khatib method only: attractive force saturation
 };
 
 struct PerceptionSpec {
-  std::string backend = "fast";  // fast | pcl
+  ClusteringBackend backend = ClusteringBackend::kFast;
   double ground_height_m = 0.3;  // points below this height are ground
   double voxel_m = 0.0;          // 0 = no voxel filter
   int min_points = 5;
@@ -91,7 +102,7 @@ struct PerceptionSpec {
 struct SimSpec {
   double physics_rate_hz = 1000.0;
   double control_rate_hz = 100.0;
-  std::string raycaster = "embree";  // embree | bullet
+  RayCasterKind raycaster = RayCasterKind::kEmbree;
 };
 
 struct MpcSpec {

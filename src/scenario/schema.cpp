@@ -30,6 +30,74 @@ void assign(std::string& d, const Value& v) { d = std::get<std::string>(v); }
 void assign(Vec3& d, const Value& v) { d = std::get<Vec3>(v); }
 void assign(std::optional<double>& d, const Value& v) { d = std::get<std::optional<double>>(v); }
 
+// The names of a choice key's enum values, as written in a file.
+template <class E>
+using Names = std::vector<std::pair<E, const char*>>;
+
+template <class E>
+std::vector<std::string> names_of(const Names<E>& t) {
+  std::vector<std::string> out;
+  for (const auto& [e, n] : t) out.push_back(n);
+  return out;
+}
+template <class E>
+std::string name_of(const Names<E>& t, E e) {
+  for (const auto& [v, n] : t) {
+    if (v == e) return n;
+  }
+  return "?";
+}
+template <class E>
+E value_of(const Names<E>& t, const std::string& name) {
+  for (const auto& [v, n] : t) {
+    if (name == n) return v;
+  }
+  return t.front().first;  // unreachable: the loader accepts only the names
+}
+
+const Names<YawMode>& yaw_names() {
+  static const Names<YawMode> t{{YawMode::kFixed, "fixed"}, {YawMode::kFollow, "follow"}};
+  return t;
+}
+const Names<planning::ApfCommand>& command_names() {
+  using C = planning::ApfCommand;
+  static const Names<C> t = [] {  // the names planning/apf/supervisor.hpp gives them
+    Names<C> n;
+    for (C c : {C::kVelocity, C::kVelocityCorrection, C::kGoalPoint, C::kCorrection}) {
+      n.emplace_back(c, planning::apf_command_name(c));
+    }
+    return n;
+  }();
+  return t;
+}
+const Names<ForcePoint>& force_point_names() {
+  static const Names<ForcePoint> t{{ForcePoint::kSensor, "sensor"}, {ForcePoint::kCentreOfMass, "centre_of_mass"}};
+  return t;
+}
+const Names<ObstaclePoint>& obstacle_point_names() {
+  static const Names<ObstaclePoint> t{{ObstaclePoint::kNearest, "nearest"}, {ObstaclePoint::kCentroid, "centroid"}};
+  return t;
+}
+const Names<planning::VelocitySaturation>& saturation_names() {
+  using V = planning::VelocitySaturation;
+  static const Names<V> t{{V::kPerAxis, "per_axis"}, {V::kDirection, "direction"}};
+  return t;
+}
+const Names<ClusteringBackend>& backend_names() {
+  static const Names<ClusteringBackend> t{{ClusteringBackend::kFast, "fast"}, {ClusteringBackend::kPcl, "pcl"}};
+  return t;
+}
+const Names<RayCasterKind>& raycaster_names() {
+  static const Names<RayCasterKind> t{{RayCasterKind::kEmbree, "embree"}, {RayCasterKind::kBullet, "bullet"}};
+  return t;
+}
+
+// A choice key on an enum member: CHOICE(apf.command, command_names) gives
+// the names, the getter and the setter.
+#define CHOICE(expr, table)                                                            \
+  names_of(table()), [](const Scenario& s) -> Value { return name_of(table(), s.expr); }, \
+      [](Scenario& s, const Value& v) { s.expr = value_of(table(), std::get<std::string>(v)); }
+
 // The member a key reads and writes, named once: FIELD(apf.k_rt) gives the
 // getter and the setter of Scenario::apf.k_rt.
 #define FIELD(expr)                                                            \
@@ -85,7 +153,7 @@ struct Builder {
     k.kind = Kind::kString;
     return k;
   }
-  KeySpec& choice(const std::string& key, std::vector<std::string> choices, const std::string& meaning,
+  KeySpec& choice(const std::string& key, const std::string& meaning, std::vector<std::string> choices,
                   std::function<Value(const Scenario&)> get, std::function<void(Scenario&, const Value&)> set) {
     KeySpec& k = number(key, "", 0, 0, false, meaning, std::move(get), std::move(set));
     k.kind = Kind::kChoice;
@@ -129,8 +197,8 @@ std::vector<KeySpec> build() {
       .required = true;
   b.vec3("a_max", "m/s^2", 0.0, 50.0, true, "per-axis acceleration limits (TOPP-RA, MPC)", FIELD(uav.limits.a_max_mps2))
       .required = true;
-  b.choice("yaw", {"fixed", "follow"}, "follow: heading along the commanded horizontal velocity; fixed: start_yaw",
-           FIELD(uav.yaw_mode));
+  b.choice("yaw", "follow: heading along the commanded horizontal velocity; fixed: start_yaw",
+           CHOICE(uav.yaw_mode, yaw_names));
   b.number("yaw_rate_max", "rad/s", 0.0, 100.0, true, "the paper's psi_dot_max (its value is not given)",
            FIELD(uav.yaw_rate_max_radps));
   b.number("yaw_acc_max", "rad/s^2", 0.0, 1000.0, true, "the paper's psi_ddot_max (its value is not given)",
@@ -173,24 +241,21 @@ std::vector<KeySpec> build() {
     k.default_doc = "f_threshold";
     k.resolved = [](const Scenario& s) -> Value { return s.apf.f_threshold_off_value(); };
   }
-  b.choice("command", {"velocity", "velocity_correction", "goal_point", "correction"},
-           "how F_t becomes motion (see \"The APF supervisor\")", FIELD(apf.command));
-  b.choice("evaluate_at", {"sensor", "centre_of_mass"}, "the point q of Eqs. 3 and 6", FIELD(apf.evaluate_at));
-  b.choice("obstacle_point", {"nearest", "centroid"}, "the point q_o of each cluster in Eqs. 3 and 6",
-           FIELD(apf.obstacle_point));
+  b.choice("command", "how F_t becomes motion (see \"The APF supervisor\")", CHOICE(apf.command, command_names));
+  b.choice("evaluate_at", "the point q of Eqs. 3 and 6", CHOICE(apf.evaluate_at, force_point_names));
+  b.choice("obstacle_point", "the point q_o of each cluster in Eqs. 3 and 6", CHOICE(apf.obstacle_point, obstacle_point_names));
   b.number("d_min", "m", 0.0, 10.0, true, "floor on d in the force laws (never NaN)", FIELD(apf.d_min_m));
   b.number("velocity_gain", "(m/s) or m per unit of F_t", 0.0, 1e6, true, "scales F_t in the command; 1 is literal",
            FIELD(apf.velocity_gain));
-  b.choice("velocity_saturation", {"per_axis", "direction"}, "how a velocity command is kept within v_max",
-           FIELD(apf.velocity_saturation));
+  b.choice("velocity_saturation", "how a velocity command is kept within v_max", CHOICE(apf.velocity_saturation, saturation_names));
   b.number("min_altitude", "m", 0.0, 1e4, false, "the APF never commands a descent below this height (0: off)",
            FIELD(apf.min_altitude_m));
   b.number("k_att", "(m/s)/m", 0.0, 1e6, false, "khatib only: attractive gain", FIELD(apf.k_att));
   b.number("att_max", "m/s", 0.0, 100.0, true, "khatib only: attractive saturation", FIELD(apf.att_max_mps));
 
   b.section = "perception";
-  b.choice("backend", {"fast", "pcl"}, "clustering: fast, or pcl (the reference; same partition, ~250x slower)",
-           FIELD(perception.backend));
+  b.choice("backend", "clustering: fast, or pcl (the reference; same partition, ~250x slower)",
+           CHOICE(perception.backend, backend_names));
   b.number("ground_height", "m", 0.0, 100.0, false, "returns below this height are ground and removed",
            FIELD(perception.ground_height_m));
   b.number("voxel", "m", 0.0, 10.0, false, "voxel filter leaf (0: off)", FIELD(perception.voxel_m));
@@ -204,8 +269,8 @@ std::vector<KeySpec> build() {
            FIELD(sim.physics_rate_hz));
   b.number("control_rate_hz", "Hz", 0.0, 10000.0, true, "MPC, position loop, APF supervisor, log rate",
            FIELD(sim.control_rate_hz));
-  b.choice("raycaster", {"embree", "bullet"}, "LiDAR back end: embree, or bullet (the reference; same hits within 1 cm)",
-           FIELD(sim.raycaster));
+  b.choice("raycaster", "LiDAR back end: embree, or bullet (the reference; same hits within 1 cm)",
+           CHOICE(sim.raycaster, raycaster_names));
 
   b.section = "mpc";
   b.integer("horizon", "steps", 2, 200, "the first dt_first, the rest dt_rest", FIELD(mpc.horizon));
@@ -220,6 +285,7 @@ std::vector<KeySpec> build() {
 }
 
 #undef FIELD
+#undef CHOICE
 
 std::string range_doc(const KeySpec& k) {
   using detail::fmt;
