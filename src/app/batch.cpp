@@ -727,7 +727,7 @@ int run_batch(const BatchOptions& o) {
         progress.message("batch: " + tag + ": " + st.message);
         continue;
       }
-      if (result.summary.status == "interrupted") break;  // not a result: rerun it next time
+      if (result.summary.status == RunStatus::kInterrupted) break;  // not a result: rerun it next time
       const std::string dir = o.out_dir + "/" + job.run_dir;
       RenderOptions render;
       render.enabled = o.render;

@@ -163,7 +163,7 @@ int cmd_plan(const VerbSpec& spec, const ParsedArgs& args) {
 }
 
 void print_summary_line(const RunSummary& r, const std::string& dir) {
-  std::printf("%s [%s]: %s", r.scenario.c_str(), r.method.c_str(), r.status.c_str());
+  std::printf("%s [%s]: %s", r.scenario.c_str(), method_name(r.method).c_str(), run_status_name(r.status));
   if (r.time_to_goal_s) std::printf(" in %.2f s (planned %.2f s)", *r.time_to_goal_s, r.planned_duration_s);
   else std::printf(" after %.2f s, %.2f m from the goal", r.sim_time_s, r.final_distance_m);
   if (r.min_clearance_m) std::printf(", min clearance %.2f m", *r.min_clearance_m);

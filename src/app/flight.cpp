@@ -51,6 +51,17 @@ bool parse_fault(const std::string& text, FaultInjection* out, std::string* err)
   return true;
 }
 
+const char* run_status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::kReachedGoal: return "reached_goal";
+    case RunStatus::kCollision: return "collision";
+    case RunStatus::kTimeout: return "timeout";
+    case RunStatus::kDiverged: return "diverged";
+    case RunStatus::kInterrupted: return "interrupted";
+  }
+  return "?";
+}
+
 std::string method_name(Method m) {
   switch (m) {
     case Method::kModified: return "modified";
@@ -121,7 +132,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   *out = RunResult{};
   RunSummary& sum = out->summary;
   sum.scenario = s.name;
-  sum.method = method_name(options.method);
+  sum.method = options.method;
   sum.seed = s.seed;
 
   // Plan.
@@ -182,7 +193,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   double perception_s = 0.0;
   Vec3 prev_p = s.uav.start_W_m;
   out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
-  sum.status = "timeout";
+  sum.status = RunStatus::kTimeout;
 
   using Fault = FaultInjection::Kind;
   bool fault_pending = options.fault.kind != Fault::kNone;
@@ -194,7 +205,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     if (fault_now) fault_pending = false;
     const VehicleState x = physics.state();
     if (!finite_state(x)) {
-      sum.status = "diverged";
+      sum.status = RunStatus::kDiverged;
       sum.message = "non-finite vehicle state at t = " + std::to_string(t) + " s";
       break;
     }
@@ -278,19 +289,19 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     sum.sim_time_s = t;
 
     if (mpc_status.code == Status::Code::kNonFinite || !sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
-      sum.status = "diverged";
+      sum.status = RunStatus::kDiverged;
       sum.message = "non-finite setpoint at t = " + std::to_string(t) + " s: " +
                     (mpc_status.ok() ? std::string("mpc: non-finite output") : mpc_status.message);
       break;
     }
     if ((x.p_W_m - goal).norm() <= s.mission.goal_tolerance_m) {
-      sum.status = "reached_goal";
+      sum.status = RunStatus::kReachedGoal;
       sum.reached_goal = true;
       sum.time_to_goal_s = t;
       break;
     }
     if (options.interrupt && options.interrupt->load()) {
-      sum.status = "interrupted";
+      sum.status = RunStatus::kInterrupted;
       sum.message = "interrupted by a signal";
       break;
     }
@@ -326,12 +337,12 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
       }
     }
     if (attitude_diverged) {
-      sum.status = "diverged";
+      sum.status = RunStatus::kDiverged;
       sum.sim_time_s = physics.time_s();
       break;
     }
     if (collided) {
-      sum.status = "collision";
+      sum.status = RunStatus::kCollision;
       sum.collided = true;
       const VehicleState xc = physics.state();
       sum.sim_time_s = physics.time_s();

@@ -17,6 +17,9 @@
 namespace apfsim::app {
 
 enum class Method { kModified, kConventional, kKhatib };
+// How a run ended; the names are the `status` of summary.json.
+enum class RunStatus { kReachedGoal, kCollision, kTimeout, kDiverged, kInterrupted };
+const char* run_status_name(RunStatus s);
 bool parse_method(const std::string& s, Method* out);
 std::string method_name(Method m);
 
@@ -37,9 +40,10 @@ struct LogRow {
 };
 
 struct RunSummary {
-  std::string scenario, method;
+  std::string scenario;
+  Method method = Method::kModified;
   std::uint64_t seed = 1;
-  std::string status;  // reached_goal | collision | timeout | diverged | interrupted
+  RunStatus status = RunStatus::kTimeout;
   std::string message;
   bool reached_goal = false, collided = false, oscillation = false;
   std::optional<double> time_to_goal_s;

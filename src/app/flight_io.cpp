@@ -98,9 +98,9 @@ std::string summary_json(const RunSummary& s) {
   JsonWriter j;
   j.begin_object();
   j.key("scenario").value(s.scenario);
-  j.key("method").value(s.method);
+  j.key("method").value(method_name(s.method));
   j.key("seed").value(s.seed);
-  j.key("status").value(s.status);
+  j.key("status").value(run_status_name(s.status));
   j.key("reached_goal").value(s.reached_goal);
   j.key("collided").value(s.collided);
   j.key("oscillation").value(s.oscillation);

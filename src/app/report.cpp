@@ -255,7 +255,7 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
     std::vector<Vec3> planned;
     for (size_t i = 0; i < r.planned_samples.size(); i += 10) planned.push_back(r.planned_samples[i].p_W_m);
     if (!r.planned_samples.empty()) planned.push_back(r.planned_samples.back().p_W_m);
-    if (!draw_run_images(dir, s, r.summary.method, r.summary.status, series_from_log(r.log), planned, r.last_cloud,
+    if (!draw_run_images(dir, s, method_name(r.summary.method), run_status_name(r.summary.status), series_from_log(r.log), planned, r.last_cloud,
                          render, error)) {
       return false;
     }

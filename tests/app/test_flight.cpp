@@ -9,7 +9,7 @@ TEST(Flight, ObstacleFree3dWaypointsAreFlownToTheGoal) {
   const auto s = test::load("tests/app/scenarios/free_3d.yaml");
   const auto r = test::fly(s, app::Method::kModified);
   const auto& m = r.summary;
-  EXPECT_EQ(m.status, "reached_goal");
+  EXPECT_EQ(m.status, app::RunStatus::kReachedGoal);
   ASSERT_TRUE(m.time_to_goal_s.has_value());
   EXPECT_LT(m.max_deviation_m, 0.5);
   EXPECT_NEAR(*m.time_to_goal_s, m.planned_duration_s, 0.15 * m.planned_duration_s);
@@ -40,7 +40,7 @@ TEST(Flight, HoverAtTheGoalWhenStartEqualsGoal) {
   const auto s = test::load("tests/app/scenarios/free_3d.yaml",
                             {{"mission.waypoints", "[[0, 0, 2]]"}});
   const auto r = test::fly(s, app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal");
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal);
   EXPECT_DOUBLE_EQ(*r.summary.time_to_goal_s, 0.0);
 }
 
@@ -74,7 +74,7 @@ TEST(Flight, DegenerateButLegalWorldsRun) {
             {"world.obstacles", "[{box: {size: [2, 2, 2], xyz: [-30, 0, 3]}}]"}}}) {
     const auto s = test::load("tests/app/scenarios/free_3d.yaml", ov);
     const auto r = test::fly(s, app::Method::kModified);
-    EXPECT_EQ(r.summary.status, "reached_goal") << ov[0].key;
+    EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << ov[0].key;
     for (const auto& row : r.log) ASSERT_TRUE(row.f_t.allFinite() && row.p_W_m.allFinite());
   }
   // No obstacle is ever seen: zero clusters, no APF.
@@ -90,7 +90,7 @@ TEST(Flight, DegenerateButLegalWorldsRun) {
 TEST(Flight, KhatibFliesTheFieldAloneToTheGoal) {
   const auto s = test::load("tests/app/scenarios/free_3d.yaml", {{"mission.waypoints", "[[20, 5, 3]]"}});
   const auto r = test::fly(s, app::Method::kKhatib);
-  EXPECT_EQ(r.summary.status, "reached_goal");
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal);
   EXPECT_GT(r.summary.apf_active_s, 0.0);  // the field flies the whole way
 }
 
@@ -112,7 +112,7 @@ TEST(Flight, InjectedNonFiniteValuesEndTheRunAsDiverged) {
     app::RunResult r;
     ASSERT_TRUE(app::run_flight(s, o, &r).ok());
     SCOPED_TRACE(static_cast<int>(c.kind));
-    EXPECT_EQ(r.summary.status, "diverged");
+    EXPECT_EQ(r.summary.status, app::RunStatus::kDiverged);
     EXPECT_NE(r.summary.message.find(c.message), std::string::npos) << r.summary.message;
     EXPECT_FALSE(r.summary.reached_goal);
     EXPECT_FALSE(r.summary.collided);
@@ -125,7 +125,7 @@ TEST(Flight, InjectedNonFiniteValuesEndTheRunAsDiverged) {
     EXPECT_TRUE(std::isfinite(r.summary.max_deviation_m));
   }
   // Without a fault the same scenario reaches its goal (the control case).
-  EXPECT_EQ(test::fly(s, app::Method::kModified).summary.status, "reached_goal");
+  EXPECT_EQ(test::fly(s, app::Method::kModified).summary.status, app::RunStatus::kReachedGoal);
 }
 
 TEST(Flight, ParseFaultAcceptsKindAtSecondsOnly) {
@@ -153,7 +153,7 @@ TEST(Flight, ParseFaultAcceptsKindAtSecondsOnly) {
 TEST(Flight, ForestSeed7PerAxisSaturationShouldCrash) {
   const auto s = test::load("scenarios/random_forest.yaml", {{"seed", "7"}});
   const auto r = test::fly(s, app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "collision");
+  EXPECT_EQ(r.summary.status, app::RunStatus::kCollision);
   EXPECT_LT(r.summary.sim_time_s, 10.0);
 }
 
@@ -161,7 +161,7 @@ TEST(Flight, ForestSeed7DirectionSaturationShouldAvoid) {
   const auto s =
       test::load("scenarios/random_forest.yaml", {{"seed", "7"}, {"apf.velocity_saturation", "direction"}});
   const auto r = test::fly(s, app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal");
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal);
   ASSERT_TRUE(r.summary.min_clearance_m.has_value());
   EXPECT_GT(*r.summary.min_clearance_m, 1.5);
 }

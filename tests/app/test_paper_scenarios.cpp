@@ -6,7 +6,7 @@ using namespace apfsim;
 
 TEST(PaperScenarios, S1WallModifiedShouldAvoid) {
   const auto r = test::fly(test::load("scenarios/s1_wall.yaml"), app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.message;
   EXPECT_FALSE(r.summary.collided);
   ASSERT_TRUE(r.summary.min_clearance_m.has_value());
   EXPECT_GE(*r.summary.min_clearance_m, 2.0);
@@ -17,7 +17,7 @@ TEST(PaperScenarios, S1WallModifiedShouldAvoid) {
 TEST(PaperScenarios, S1WallConventionalShouldStall) {
   const auto r = test::fly(test::load("scenarios/s1_wall.yaml"), app::Method::kConventional);
   EXPECT_FALSE(r.summary.reached_goal);
-  EXPECT_EQ(r.summary.status, "timeout") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kTimeout) << r.summary.message;
   EXPECT_TRUE(r.summary.oscillation);
   EXPECT_FALSE(r.summary.collided);
 }
@@ -27,20 +27,20 @@ TEST(PaperScenarios, S1WallConventionalShouldStall) {
 // (README, "Reproduction study"); these tests pin what the method does.
 TEST(PaperScenarios, S2SmallObstaclesModifiedShouldAvoid) {
   const auto r = test::fly(test::load("scenarios/s2_small_obstacles.yaml"), app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.message;
   EXPECT_FALSE(r.summary.collided);
   EXPECT_GT(r.summary.apf_activations, 0);
 }
 
 TEST(PaperScenarios, S2SmallObstaclesConventionalShouldReturnToTrajectory) {
   const auto r = test::fly(test::load("scenarios/s2_small_obstacles.yaml"), app::Method::kConventional);
-  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.message;
   EXPECT_TRUE(r.summary.returned_to_trajectory);
 }
 
 TEST(PaperScenarios, S3CylindersModifiedShouldAvoid) {
   const auto r = test::fly(test::load("scenarios/s3_cylinders.yaml"), app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.message;
   EXPECT_FALSE(r.summary.collided);
   ASSERT_TRUE(r.summary.min_clearance_m.has_value());
   EXPECT_GE(*r.summary.min_clearance_m, 1.0);
@@ -55,7 +55,7 @@ TEST(PaperScenarios, S4MazeModifiedShouldNotCollide) {
 
 TEST(PaperScenarios, S5ExperimentModifiedShouldAvoid) {
   const auto r = test::fly(test::load("scenarios/s5_experiment.yaml"), app::Method::kModified);
-  EXPECT_EQ(r.summary.status, "reached_goal") << r.summary.message;
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.message;
   EXPECT_FALSE(r.summary.collided);
 }
 
