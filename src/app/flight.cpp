@@ -1,6 +1,7 @@
 #include "app/flight.hpp"
 
 #include "app/flight_stack.hpp"
+#include "app/run_metrics.hpp"
 #include "app/json.hpp"
 #include "app/sensing.hpp"
 #include "sim/clearance.hpp"
@@ -79,8 +80,6 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
 
 namespace {
 
-// Control ticks between evaluations of the distance to the planned path.
-constexpr int kDeviationEvery = 5;
 
 planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   planning::ApfParams p;
@@ -189,9 +188,14 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   const Mat3 R_BS = Mat3::Identity();  // lidar link axes = body axes
 
   std::vector<PerceivedObstacle> obstacles;
-  double min_clearance = std::numeric_limits<double>::infinity();
+  RunMetricsConfig mc;
+  mc.start_W_m = s.uav.start_W_m;
+  mc.goal_W_m = goal;
+  mc.goal_tolerance_m = s.mission.goal_tolerance_m;
+  mc.dt_s = dt_c;
+  mc.distance_to_path_m = [&traj](const Vec3& p) { return traj.path().distance_to_path_m(p); };
+  RunMetrics metrics(mc);
   double perception_s = 0.0;
-  Vec3 prev_p = s.uav.start_W_m;
   out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
   sum.status = RunStatus::kTimeout;
 
@@ -246,8 +250,6 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     sin.goal_W_m = goal;
     const planning::SupervisorTick& decision = supervisor.tick(sin, &reference);
     row.apf_active = decision.active;
-    if (decision.switched_on) ++sum.apf_activations;
-    if (decision.active) sum.apf_active_s += dt_c;
     if (fault_now && options.fault.kind == Fault::kReference) reference[0].x() = kNaN;
     stack.set_reference(reference);
 
@@ -265,20 +267,14 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     row.rpy_rad = rpy_of(x.q_WB);
 
     // Metrics of this tick.
-    if (!world.obstacles.empty()) {
-      const double c = sim::distance_to_obstacles_m(world, x.p_W_m);
-      min_clearance = std::min(min_clearance, c);
-      row.clearance_m = c;
-    } else {
-      row.clearance_m = -1;
-    }
-    // Deviation from the planned path, at 20 Hz (the nearest-point search
-    // is the costliest part of the metrics; 5 cm of travel at 1 m/s).
-    if (k % kDeviationEvery == 0) {
-      sum.max_deviation_m = std::max(sum.max_deviation_m, traj.path().distance_to_path_m(x.p_W_m));
-    }
-    sum.path_length_m += (x.p_W_m - prev_p).norm();
-    prev_p = x.p_W_m;
+    row.clearance_m = world.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world, x.p_W_m);
+    MetricSample ms;
+    ms.t_s = t;
+    ms.p_W_m = x.p_W_m;
+    ms.v_W_mps = x.v_W_mps;
+    ms.apf_active = decision.active;
+    if (!world.obstacles.empty()) ms.clearance_m = row.clearance_m;
+    metrics.add(ms);
     if (k % static_cast<long>(std::lround(s.sim.control_rate_hz)) == 0) {
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = x.q_WB.toRotationMatrix();
@@ -346,8 +342,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
       sum.collided = true;
       const VehicleState xc = physics.state();
       sum.sim_time_s = physics.time_s();
-      sum.path_length_m += (xc.p_W_m - prev_p).norm();
-      prev_p = xc.p_W_m;
+      metrics.add_final_point(xc.p_W_m);
       sum.message = sum.collision_obstacle == -1
                         ? std::string("hit the ground")
                         : "hit world.obstacles[" + std::to_string(sum.collision_obstacle) + "]";
@@ -355,32 +350,17 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
     }
   }
 
-  sum.final_distance_m = (prev_p - goal).norm();
-  if (!world.obstacles.empty() && std::isfinite(min_clearance)) sum.min_clearance_m = min_clearance;
+  sum.final_distance_m = metrics.final_distance_m();
+  sum.path_length_m = metrics.path_length_m();
+  sum.min_clearance_m = metrics.min_clearance_m();
+  sum.max_deviation_m = metrics.max_deviation_m();
+  sum.apf_activations = metrics.apf_activations();
+  sum.apf_active_s = metrics.apf_active_s();
+  sum.returned_to_trajectory = metrics.returned_to_trajectory();
+  sum.oscillation = metrics.oscillation();
+  sum.approach_reversals = metrics.approach_reversals();
   if (sum.scans > 0) sum.perception_ms_per_scan = 1e3 * perception_s / sum.scans;
   if (sensing) out->last_cloud = sensing->last_scan().points_W_m;
-
-  // Returned to the trajectory: after the last APF deactivation, within
-  // 0.5 m of the planned path for at least 2 s before the end of the run.
-  {
-    long last_off = -1;
-    for (long i = 1; i < static_cast<long>(out->log.size()); ++i) {
-      if (out->log[i - 1].apf_active && !out->log[i].apf_active) last_off = i;
-    }
-    if (last_off >= 0 && sum.apf_activations > 0) {
-      double run_s = 0.0, best = 0.0;
-      for (size_t i = static_cast<size_t>(last_off); i < out->log.size(); i += kDeviationEvery) {
-        if (traj.path().distance_to_path_m(out->log[i].p_W_m) <= 0.5) {
-          run_s += kDeviationEvery * dt_c;
-          best = std::max(best, run_s);
-        } else {
-          run_s = 0.0;
-        }
-      }
-      sum.returned_to_trajectory = best >= 2.0;
-    }
-  }
-  sum.oscillation = detect_oscillation(out->log, s, dt_c, &sum.approach_reversals);
 
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   sum.real_time_factor = sum.wall_time_s > 0 ? sum.sim_time_s / sum.wall_time_s : 0.0;

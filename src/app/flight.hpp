@@ -99,15 +99,6 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out);
 
 Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunResult* out);
 
-// The paper's local-minimum behaviour (see README, "oscillation"): the APF
-// switched on at least 3 times, the velocity along the start->goal direction
-// reversed at least 3 times (with a 0.1 m/s hysteresis), and the distance to
-// the goal stopped shrinking: over the last third of the run (at least 10 s)
-// it never came more than 0.5 m closer than its best before that. A run that
-// reached the goal never oscillates. `reversals` receives the reversal count.
-bool detect_oscillation(const std::vector<LogRow>& log, const scenario::Scenario& s, double dt_s,
-                        double* reversals);
-
 std::string log_csv_header();
 std::string log_csv_row(const LogRow& r);
 std::string summary_json(const RunSummary& s);

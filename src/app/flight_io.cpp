@@ -1,4 +1,4 @@
-// Log rows, summary JSON and the oscillation rule.
+// Log rows and the summary JSON.
 #include "app/flight.hpp"
 #include "app/json.hpp"
 
@@ -8,43 +8,6 @@
 #include <limits>
 
 namespace apfsim::app {
-
-bool detect_oscillation(const std::vector<LogRow>& log, const scenario::Scenario& s, double dt_s,
-                        double* reversals) {
-  *reversals = 0;
-  if (log.size() < 3) return false;
-  const Vec3 goal = s.goal_W_m();
-  const Vec3 approach = goal - s.uav.start_W_m;
-  if (approach.norm() < 1e-6) return false;
-  const Vec3 u = approach.normalized();
-  int activations = 0;
-  int sign = 0;
-  int rev = 0;
-  for (size_t i = 0; i < log.size(); ++i) {
-    if (log[i].apf_active && (i == 0 || !log[i - 1].apf_active)) ++activations;
-    const double va = log[i].v_W_mps.dot(u);
-    const int sg = va > 0.1 ? 1 : (va < -0.1 ? -1 : 0);
-    if (sg != 0) {
-      if (sign != 0 && sg != sign) ++rev;
-      sign = sg;
-    }
-  }
-  *reversals = rev;
-  const double dist_end = (log.back().p_W_m - goal).norm();
-  if (dist_end <= s.mission.goal_tolerance_m) return false;
-  const double T = log.back().t_s;
-  const double window = std::max(10.0, T / 3.0);
-  double best_before = std::numeric_limits<double>::infinity();
-  double best_after = std::numeric_limits<double>::infinity();
-  for (const auto& r : log) {
-    const double d = (r.p_W_m - goal).norm();
-    if (r.t_s < T - window) best_before = std::min(best_before, d);
-    else best_after = std::min(best_after, d);
-  }
-  (void)dt_s;
-  const bool stalled = std::isfinite(best_before) && best_after >= best_before - 0.5;
-  return activations >= 3 && rev >= 3 && stalled;
-}
 
 std::string log_csv_header() {
   return "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,"
