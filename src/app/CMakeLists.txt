@@ -1,7 +1,7 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  batch.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp run_metrics.cpp sensing.cpp)
+  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp run_metrics.cpp sensing.cpp)
 # `apfsim reproduce` finds the paper's scenario files here by default.
 target_compile_definitions(apfsim_app PRIVATE APFSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(apfsim_app PUBLIC

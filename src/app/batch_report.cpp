@@ -1,0 +1,392 @@
+// Batch results: reading a run's summary.json into a row, results.csv, the Markdown report with its statistics, and report.png.
+#include "app/batch.hpp"
+#include "app/batch_internal.hpp"
+
+#include "app/files.hpp"
+#include "app/report.hpp"
+#include "render/bar_plot.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace apfsim::app {
+
+namespace fs = std::filesystem;
+using batch_detail::parse_u64;
+
+namespace {
+
+int method_rank(const std::string& m) {
+  if (m == "modified") return 0;
+  if (m == "conventional") return 1;
+  if (m == "khatib") return 2;
+  return 3;
+}
+
+// ---------------------------------------------------------------- summary.json
+
+// Reads the flat JSON object summary_json writes: string, number, boolean
+// and null values. Numbers, booleans and null keep their text ("" for null).
+bool parse_flat_json(const std::string& t, std::vector<std::pair<std::string, std::string>>* out) {
+  size_t i = 0;
+  auto ws = [&] {
+    while (i < t.size() && (t[i] == ' ' || t[i] == '\n' || t[i] == '\r' || t[i] == '\t')) ++i;
+  };
+  auto str = [&](std::string* s) {
+    if (i >= t.size() || t[i] != '"') return false;
+    ++i;
+    s->clear();
+    while (i < t.size() && t[i] != '"') {
+      if (t[i] == '\\') {
+        if (++i >= t.size()) return false;
+        const char e = t[i];
+        if (e == 'n') *s += '\n';
+        else if (e == 'r') *s += '\r';
+        else if (e == 't') *s += '\t';
+        else if (e == 'u') {
+          if (i + 4 >= t.size()) return false;
+          const unsigned cp = static_cast<unsigned>(std::strtoul(t.substr(i + 1, 4).c_str(), nullptr, 16));
+          *s += static_cast<char>(cp < 0x80 ? cp : '?');
+          i += 4;
+        } else {
+          *s += e;
+        }
+        ++i;
+      } else {
+        *s += t[i++];
+      }
+    }
+    if (i >= t.size()) return false;
+    ++i;
+    return true;
+  };
+  ws();
+  if (i >= t.size() || t[i] != '{') return false;
+  ++i;
+  ws();
+  if (i < t.size() && t[i] == '}') return true;
+  while (true) {
+    ws();
+    std::string k, v;
+    if (!str(&k)) return false;
+    ws();
+    if (i >= t.size() || t[i] != ':') return false;
+    ++i;
+    ws();
+    if (i < t.size() && t[i] == '"') {
+      if (!str(&v)) return false;
+    } else {
+      const size_t b = i;
+      while (i < t.size() && t[i] != ',' && t[i] != '}' && t[i] != '\n' && t[i] != ' ') ++i;
+      v = t.substr(b, i - b);
+      if (v.empty()) return false;
+      if (v == "null") v.clear();
+    }
+    out->emplace_back(k, v);
+    ws();
+    if (i >= t.size()) return false;
+    if (t[i] == ',') {
+      ++i;
+      continue;
+    }
+    if (t[i] == '}') return true;
+    return false;
+  }
+}
+
+// The summary.json keys in the order summary_json writes them.
+const std::vector<std::string>& summary_keys() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::pair<std::string, std::string>> kv;
+    parse_flat_json(summary_json(RunSummary{}), &kv);
+    std::vector<std::string> k;
+    for (const auto& p : kv) k.push_back(p.first);
+    return k;
+  }();
+  return keys;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string r = "\"";
+  for (const char c : s) {
+    if (c == '"') r += "\"\"";
+    else if (c == '\n' || c == '\r') r += ' ';
+    else r += c;
+  }
+  return r + "\"";
+}
+
+std::string pct(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * p);
+  return buf;
+}
+
+std::string num(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+// "1-5, 9, 12-20"
+std::string seed_ranges(std::vector<std::uint64_t> seeds) {
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  std::string out;
+  for (size_t i = 0; i < seeds.size();) {
+    size_t j = i;
+    while (j + 1 < seeds.size() && seeds[j + 1] == seeds[j] + 1) ++j;
+    if (!out.empty()) out += ", ";
+    out += std::to_string(seeds[i]);
+    if (j > i) out += "-" + std::to_string(seeds[j]);
+    i = j + 1;
+  }
+  return out;
+}
+
+// Statistics of one (scenario, method) cell of the report.
+struct CellStats {
+  int n = 0, success = 0, collision = 0, timeout = 0, other = 0;
+  std::vector<double> time_to_goal, path_ratio, clearance;
+};
+
+CellStats cell_stats(const std::vector<const BatchRow*>& rows) {
+  CellStats c;
+  for (const BatchRow* r : rows) {
+    ++c.n;
+    if (r->status == "reached_goal") {
+      ++c.success;
+      if (auto t = r->number("time_to_goal_s")) c.time_to_goal.push_back(*t);
+      const auto len = r->number("path_length_m"), plan = r->number("planned_length_m");
+      if (len && plan && *plan > 0) c.path_ratio.push_back(*len / *plan);
+    } else if (r->status == "collision") {
+      ++c.collision;
+    } else if (r->status == "timeout") {
+      ++c.timeout;
+    } else {
+      ++c.other;
+    }
+    if (auto m = r->number("min_clearance_m")) c.clearance.push_back(*m);
+  }
+  return c;
+}
+
+std::string table_header() {
+  return "| method | runs | success [95% CI] | collision | timeout | other | time to goal median / p90 (s) | "
+         "path ratio (median) | min clearance median / min (m) |\n"
+         "|---|---:|---|---:|---:|---:|---:|---:|---:|\n";
+}
+
+std::string table_row(const std::string& method, const CellStats& c) {
+  const double n = std::max(1, c.n);
+  const Interval w = wilson_interval(c.success, c.n);
+  std::string r = "| " + method + " | " + std::to_string(c.n) + " | " + pct(c.success / n) + " [" +
+                  num(100.0 * w.lo, 1) + ", " + num(100.0 * w.hi, 1) + "] | " + pct(c.collision / n) + " | " +
+                  pct(c.timeout / n) + " | " + pct(c.other / n) + " | ";
+  r += num(quantile(c.time_to_goal, 0.5), 1) + " / " + num(quantile(c.time_to_goal, 0.9), 1) + " | ";
+  r += num(quantile(c.path_ratio, 0.5), 3) + " | ";
+  const double mn = c.clearance.empty() ? std::nan("") : *std::min_element(c.clearance.begin(), c.clearance.end());
+  r += num(quantile(c.clearance, 0.5), 2) + " / " + num(mn, 2) + " |\n";
+  return r;
+}
+
+
+}  // namespace
+
+std::optional<double> BatchRow::number(const std::string& key) const {
+  const auto it = fields.find(key);
+  if (it == fields.end() || it->second.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(it->second.c_str(), &end);
+  if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+bool read_run_row(const std::string& batch_dir, const std::string& run_dir, BatchRow* out, std::string* error) {
+  const std::string path = batch_dir + "/" + run_dir + "/summary.json";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    *error = path + ": not found";
+    return false;
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::vector<std::pair<std::string, std::string>> kv;
+  if (!parse_flat_json(ss.str(), &kv)) {
+    *error = path + ": not a summary (malformed JSON)";
+    return false;
+  }
+  *out = BatchRow{};
+  out->run_dir = run_dir;
+  for (auto& p : kv) out->fields[p.first] = p.second;
+  out->scenario = out->fields["scenario"];
+  out->method = out->fields["method"];
+  out->status = out->fields["status"];
+  std::uint64_t seed = 0;
+  if (out->scenario.empty() || out->method.empty() || out->status.empty() || !parse_u64(out->fields["seed"], &seed)) {
+    *error = path + ": not a summary (no scenario, method, seed or status)";
+    return false;
+  }
+  out->seed = seed;
+  return true;
+}
+
+void sort_rows(std::vector<BatchRow>* rows) {
+  std::stable_sort(rows->begin(), rows->end(), [](const BatchRow& a, const BatchRow& b) {
+    if (a.scenario != b.scenario) return a.scenario < b.scenario;
+    const int ra = method_rank(a.method), rb = method_rank(b.method);
+    if (ra != rb) return ra < rb;
+    if (a.method != b.method) return a.method < b.method;
+    return a.seed < b.seed;
+  });
+}
+
+std::string results_csv(const std::vector<BatchRow>& rows) {
+  static const std::set<std::string> identity = {"scenario", "method", "seed", "status"};
+  std::string csv = "scenario,method,seed,status,run_dir";
+  for (const auto& k : summary_keys()) {
+    if (!identity.count(k)) csv += "," + k;
+  }
+  csv += "\n";
+  for (const auto& r : rows) {
+    csv += csv_cell(r.scenario) + "," + csv_cell(r.method) + "," + std::to_string(r.seed) + "," + csv_cell(r.status) +
+           "," + csv_cell(r.run_dir);
+    for (const auto& k : summary_keys()) {
+      if (identity.count(k)) continue;
+      const auto it = r.fields.find(k);
+      csv += "," + (it == r.fields.end() ? std::string() : csv_cell(it->second));
+    }
+    csv += "\n";
+  }
+  return csv;
+}
+
+std::string report_markdown(const std::vector<BatchRow>& rows_in) {
+  std::vector<BatchRow> rows = rows_in;
+  sort_rows(&rows);
+  std::vector<std::string> scenarios, methods;
+  std::vector<std::uint64_t> seeds;
+  for (const auto& r : rows) {
+    if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
+    seeds.push_back(r.seed);
+  }
+  std::stable_sort(methods.begin(), methods.end(),
+                   [](const std::string& a, const std::string& b) { return method_rank(a) < method_rank(b); });
+  std::string md = "# Batch report\n\n";
+  md += std::to_string(rows.size()) + " runs: " + std::to_string(scenarios.size()) + " scenario" +
+        (scenarios.size() == 1 ? "" : "s") + " x " + std::to_string(methods.size()) + " method" +
+        (methods.size() == 1 ? "" : "s") + ", seeds " + (seeds.empty() ? std::string("none") : seed_ranges(seeds)) +
+        ".\n\n";
+  md += "Success is `reached_goal`, with its 95% Wilson score interval in percent. *Other* is `diverged` "
+        "(or any status but reached_goal, collision and timeout). Time to goal and the path length ratio "
+        "(flown / planned length) are over the successful runs; the minimum clearance is over all runs.\n";
+  auto section = [&](const std::string& title, const std::string& scenario) {
+    md += "\n## " + title + "\n\n" + table_header();
+    for (const auto& m : methods) {
+      std::vector<const BatchRow*> cell;
+      for (const auto& r : rows) {
+        if (r.method == m && (scenario.empty() || r.scenario == scenario)) cell.push_back(&r);
+      }
+      if (!cell.empty()) md += table_row(m, cell_stats(cell));
+    }
+  };
+  for (const auto& s : scenarios) section(s, s);
+  if (scenarios.size() > 1) section("All scenarios", "");
+  return md;
+}
+
+bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& rows_in, std::string* error) {
+  std::vector<BatchRow> rows = rows_in;
+  sort_rows(&rows);
+  if (!write_file_atomic(dir + "/results.csv", results_csv(rows), error)) return false;
+  if (!write_file_atomic(dir + "/report.md", report_markdown(rows), error)) return false;
+  // report.png: success rate per method, grouped by scenario.
+  render::BarPlotSpec spec;
+  spec.title = "Success rate per method (95% Wilson score interval)";
+  spec.y_label = "runs that reached the goal";
+  spec.percent = true;
+  spec.y_min = 0.0;
+  spec.y_max = 1.1;
+  std::vector<std::string> scenarios;
+  for (const auto& r : rows) {
+    if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
+    if (std::find(spec.series.begin(), spec.series.end(), r.method) == spec.series.end()) spec.series.push_back(r.method);
+  }
+  std::stable_sort(spec.series.begin(), spec.series.end(),
+                   [](const std::string& a, const std::string& b) { return method_rank(a) < method_rank(b); });
+  for (const auto& s : scenarios) {
+    render::BarGroup g;
+    g.label = s;
+    for (const auto& m : spec.series) {
+      std::vector<const BatchRow*> cell;
+      for (const auto& r : rows) {
+        if (r.scenario == s && r.method == m) cell.push_back(&r);
+      }
+      const CellStats c = cell_stats(cell);
+      if (c.n == 0) {
+        g.values.push_back(std::nan(""));
+        g.lo.push_back(std::nan(""));
+        g.hi.push_back(std::nan(""));
+        g.annotations.emplace_back();
+        continue;
+      }
+      const Interval w = wilson_interval(c.success, c.n);
+      g.values.push_back(static_cast<double>(c.success) / c.n);
+      g.lo.push_back(w.lo);
+      g.hi.push_back(w.hi);
+      g.annotations.push_back(num(100.0 * c.success / c.n, 1) + "% (n=" + std::to_string(c.n) + ")");
+    }
+    spec.groups.push_back(std::move(g));
+  }
+  render::PlotOptions po;
+  po.width = 1600;
+  po.height = 1000;
+  const std::string tmp = dir + "/report.png.tmp.png";
+  if (Status st = render::write_bar_plot_png(tmp, spec, po); !st.ok()) {
+    *error = dir + "/report.png: " + st.message;
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, dir + "/report.png", ec);
+  if (ec) {
+    *error = dir + "/report.png: rename failed: " + ec.message();
+    return false;
+  }
+  return true;
+}
+
+Interval wilson_interval(int successes, int n, double z) {
+  if (n <= 0) return Interval{0.0, 1.0};
+  const double nn = n, p = successes / nn, z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double center = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z / denom * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
+  return Interval{std::max(0.0, center - half), std::min(1.0, center + half)};
+}
+
+double quantile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double h = (static_cast<double>(v.size()) - 1.0) * std::clamp(p, 0.0, 1.0);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+}  // namespace apfsim::app
