@@ -7,6 +7,7 @@ pkg_check_modules(APFSIM_PNG REQUIRED IMPORTED_TARGET libpng)
 
 add_library(apfsim_render
   bar_plot.cpp
+  chart.cpp
   cairo_util.cpp
   camera.cpp
   gl_context_osmesa.cpp

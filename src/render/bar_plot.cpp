@@ -1,6 +1,7 @@
 #include "render/bar_plot.hpp"
 
 #include "render/cairo_util.hpp"
+#include "render/chart.hpp"
 
 #include <cairo.h>
 
@@ -21,11 +22,6 @@ using detail::VAlign;
 namespace {
 
 
-Rgba bar_palette(std::size_t i) {
-  static const Rgba p[] = {{0.10f, 0.36f, 0.82f, 1.f}, {0.88f, 0.30f, 0.08f, 1.f}, {0.15f, 0.62f, 0.25f, 1.f},
-                           {0.58f, 0.25f, 0.72f, 1.f}, {0.05f, 0.65f, 0.70f, 1.f}, {0.75f, 0.55f, 0.05f, 1.f}};
-  return p[i % (sizeof(p) / sizeof(p[0]))];
-}
 
 std::string tick_text(double v, double step, bool percent) {
   if (!percent) return format_tick(v, step);
@@ -34,26 +30,9 @@ std::string tick_text(double v, double step, bool percent) {
 
 Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Image* out, PlotFrame* frame_out) {
   if (!out) return Status::Error(Status::Code::kInvalidInput, "bar plot: null output image");
-  if (opt.width <= 0 || opt.height <= 0 || opt.width > 16384 || opt.height > 16384) {
-    return Status::Error(Status::Code::kInvalidInput, "bar plot: image size must be in 1..16384, got " +
-                                                          std::to_string(opt.width) + "x" + std::to_string(opt.height));
-  }
-  cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, opt.width, opt.height);
-  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
-    cairo_surface_destroy(surface);
-    return Status::Error(Status::Code::kInternal, "bar plot: cannot create cairo surface");
-  }
-  cairo_t* cr = cairo_create(surface);
-  struct Guard {
-    cairo_t* cr;
-    cairo_surface_t* s;
-    ~Guard() {
-      cairo_destroy(cr);
-      cairo_surface_destroy(s);
-    }
-  } guard{cr, surface};
-  cairo_set_source_rgb(cr, 1, 1, 1);
-  cairo_paint(cr);
+  detail::Canvas canvas;
+  if (Status s = detail::open_canvas(opt, &canvas, "bar plot"); !s.ok()) return s;
+  cairo_t* cr = canvas.cr;
   const detail::PlotStyle st = detail::make_plot_style(opt);
 
   const std::size_t ng = std::max<std::size_t>(1, spec.groups.size());
@@ -98,26 +77,8 @@ Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Ima
   f.y_max = v1;
   const double L = f.left_px, T = f.top_px, R = f.left_px + f.width_px, B = f.top_px + f.height_px;
 
-  // Title.
-  if (has_title) {
-    double fs = st.title_fs;
-    const double w = text_width(cr, spec.title, fs, true);
-    if (w > 0.96 * opt.width) fs *= 0.96 * opt.width / w;
-    cairo_set_source_rgb(cr, 0.08, 0.08, 0.1);
-    draw_text(cr, spec.title, 0.5 * opt.width, 1.15 * st.title_fs, fs, HAlign::kCenter, VAlign::kMiddle, true);
-  }
-
-  // Grid.
-  cairo_save(cr);
-  cairo_set_line_width(cr, st.line);
-  cairo_set_source_rgb(cr, 0.87, 0.88, 0.90);
-  for (double y : yt) {
-    const double py = f.to_pixel(Vec2(0, y)).y();
-    cairo_move_to(cr, L, py);
-    cairo_line_to(cr, R, py);
-  }
-  cairo_stroke(cr);
-  cairo_restore(cr);
+  detail::draw_title(cr, st, opt, spec.title);
+  detail::draw_grid(cr, st, f, {}, yt);  // horizontal lines only
 
   // Bars, whiskers and annotations.
   const double group_w = 0.8, bar_w = group_w / static_cast<double>(ns);
@@ -129,7 +90,7 @@ Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Ima
     for (std::size_t i = 0; i < grp.values.size(); ++i) {
       const double v = grp.values[i];
       if (!std::isfinite(v)) continue;
-      const Rgba c = i < spec.colors.size() ? spec.colors[i] : bar_palette(i);
+      const Rgba c = i < spec.colors.size() ? spec.colors[i] : detail::palette(i);
       const double x0 = static_cast<double>(g) + 0.5 * (1.0 - group_w) + static_cast<double>(i) * bar_w;
       const Vec2 a = f.to_pixel(Vec2(x0 + 0.06 * bar_w, std::max(v0, 0.0)));
       const Vec2 b = f.to_pixel(Vec2(x0 + 0.94 * bar_w, v));
@@ -209,7 +170,7 @@ Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Ima
     double x = 0.5 * (L + R) - 0.5 * total;
     const double cy = T - 0.9 * st.legend_fs;
     for (std::size_t i = 0; i < spec.series.size(); ++i) {
-      const Rgba c = i < spec.colors.size() ? spec.colors[i] : bar_palette(i);
+      const Rgba c = i < spec.colors.size() ? spec.colors[i] : detail::palette(i);
       cairo_rectangle(cr, x, cy - 0.45 * st.legend_fs, sw, 0.9 * st.legend_fs);
       set_color(cr, c, 0.85);
       cairo_fill_preserve(cr);
@@ -223,13 +184,7 @@ Status render_bar_plot_impl(const BarPlotSpec& spec, const PlotOptions& opt, Ima
     }
   }
 
-  if (cairo_status(cr) != CAIRO_STATUS_SUCCESS) {
-    return Status::Error(Status::Code::kInternal,
-                         std::string("bar plot: cairo error: ") + cairo_status_to_string(cairo_status(cr)));
-  }
-  cairo_surface_flush(surface);
-  Status s = detail::image_from_surface(surface, out);
-  if (!s.ok()) return s;
+  if (Status s = detail::close_canvas(&canvas, out, "bar plot"); !s.ok()) return s;
   if (frame_out) *frame_out = f;
   return Status::Ok();
 }
