@@ -82,13 +82,8 @@ namespace {
 
 
 planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
-  planning::ApfParams p;
-  p.k_rt = s.apf.k_rt;
-  p.k_rr = (m == Method::kModified) ? s.apf.k_rr : 0.0;  // conventional and khatib: translational only
-  p.d0_m = s.apf.d0_m;
-  p.f_threshold = s.apf.f_threshold;
-  p.d_min_m = s.apf.d_min_m;
-  p.obstacle_point = s.apf.obstacle_point;
+  planning::ApfParams p = s.apf.forces;
+  if (m != Method::kModified) p.k_rr = 0.0;  // conventional and khatib: translational only
   return p;
 }
 
@@ -98,7 +93,7 @@ planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method
   c.velocity_gain = s.apf.velocity_gain;
   c.saturation = s.apf.velocity_saturation;
   c.v_max_mps = s.uav.limits.v_max_mps;
-  c.f_threshold = s.apf.f_threshold;
+  c.f_threshold = s.apf.forces.f_threshold;
   c.f_threshold_off = s.apf.f_threshold_off_value();
   c.ground = s.ground;
   c.min_altitude_m = s.apf.min_altitude_m;

@@ -206,7 +206,7 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
     }
     fp.fmag = series.f_t_norm;
     fp.active = series.active;
-    fp.f_threshold = s.apf.f_threshold;
+    fp.f_threshold = s.apf.forces.f_threshold;
     if (Status st = render::write_force_plot_png(dir + "/forces.png" + tmp_suffix, fp, po); !st.ok()) {
       *error = dir + "/forces.png: " + st.message;
       return false;

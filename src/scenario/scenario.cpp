@@ -666,8 +666,8 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
     Section a = top.section("apf");
     auto& o = out->apf;
     read_keys(a, "apf", out);
-    if (o.f_threshold_off && *o.f_threshold_off > o.f_threshold) {
-      a.fail(a.key("f_threshold_off"), "must be <= apf.f_threshold (" + fmt(o.f_threshold) + "), got " +
+    if (o.f_threshold_off && *o.f_threshold_off > o.forces.f_threshold) {
+      a.fail(a.key("f_threshold_off"), "must be <= apf.f_threshold (" + fmt(o.forces.f_threshold) + "), got " +
                                            fmt(*o.f_threshold_off));
     }
     a.finish();

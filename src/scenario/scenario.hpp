@@ -64,23 +64,21 @@ struct SensorSpec {
 };
 
 struct ApfSpec {
-  double k_rt = 153.0;
-  double k_rr = 1720.0;
-  double d0_m = 15.0;
+  // The force laws' own parameters (planning/apf/apf_forces.hpp holds their
+  // defaults, Table I's scenario 1): k_rt, k_rr, d0, f_threshold, d_min and
+  // obstacle_point.
+  planning::ApfParams forces;
   double cluster_tolerance_m = 1.0;
-  double f_threshold = 0.2;
   // Hysteresis (an extension): the APF switches off below this; unset, it is
   // f_threshold, the paper's single threshold.
   std::optional<double> f_threshold_off;
-  double f_threshold_off_value() const { return f_threshold_off ? *f_threshold_off : f_threshold; }
+  double f_threshold_off_value() const { return f_threshold_off ? *f_threshold_off : forces.f_threshold; }
   // How F_t becomes motion (planning/apf/supervisor.hpp, README "apf.command").
   planning::ApfCommand command = planning::ApfCommand::kVelocityCorrection;
   // Where Eqs. 3 and 6 are evaluated: at the LiDAR origin the cloud was seen
   // from (q_o is the cluster point nearest that same origin), or at the
   // centre of mass (the first wave's choice: biased downward, README).
   ForcePoint evaluate_at = ForcePoint::kSensor;
-  ObstaclePoint obstacle_point = ObstaclePoint::kNearest;
-  double d_min_m = 0.05;     // floor on the obstacle distance in the force laws
   double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, saturated at v_max (1: the paper's mapping)
   // How gain * F_t is brought inside the v_max box: per_axis clips each
   // axis (the direction can turn by up to 45 deg); direction scales the

@@ -98,7 +98,7 @@ const Names<RayCasterKind>& raycaster_names() {
   names_of(table()), [](const Scenario& s) -> Value { return name_of(table(), s.expr); }, \
       [](Scenario& s, const Value& v) { s.expr = value_of(table(), std::get<std::string>(v)); }
 
-// The member a key reads and writes, named once: FIELD(apf.k_rt) gives the
+// The member a key reads and writes, named once: FIELD(apf.forces.k_rt) gives the
 // getter and the setter of Scenario::apf.k_rt.
 #define FIELD(expr)                                                            \
   [](const Scenario& s) -> Value { return to_value(s.expr); },                 \
@@ -227,12 +227,12 @@ std::vector<KeySpec> build() {
   b.number("noise_std", "m", 0.0, 10.0, false, "Gaussian range noise (seeded)", FIELD(sensor.noise_std_m));
 
   b.section = "apf";
-  b.number("k_rt", "", 0.0, 1e9, false, "translational gain (Table I)", FIELD(apf.k_rt));
-  b.number("k_rr", "", 0.0, 1e9, false, "rotational gain (Table I; ignored by conventional and khatib)", FIELD(apf.k_rr));
-  b.number("d0", "m", 0.0, 1000.0, true, "influence distance (Table I)", FIELD(apf.d0_m));
+  b.number("k_rt", "", 0.0, 1e9, false, "translational gain (Table I)", FIELD(apf.forces.k_rt));
+  b.number("k_rr", "", 0.0, 1e9, false, "rotational gain (Table I; ignored by conventional and khatib)", FIELD(apf.forces.k_rr));
+  b.number("d0", "m", 0.0, 1000.0, true, "influence distance (Table I)", FIELD(apf.forces.d0_m));
   b.number("cluster_tolerance", "m", 0.0, 100.0, true, "Euclidean clustering tolerance, c_tolerance (Table I)",
            FIELD(apf.cluster_tolerance_m));
-  b.number("f_threshold", "", 0.0, 1e9, true, "the APF flies while |F_t| >= this (Table I)", FIELD(apf.f_threshold));
+  b.number("f_threshold", "", 0.0, 1e9, true, "the APF flies while |F_t| >= this (Table I)", FIELD(apf.forces.f_threshold));
   {
     KeySpec& k = b.number("f_threshold_off", "", 0.0, 1e9, true,
                           "hysteresis (an extension): the APF switches off below this; at most f_threshold",
@@ -243,8 +243,8 @@ std::vector<KeySpec> build() {
   }
   b.choice("command", "how F_t becomes motion (see \"The APF supervisor\")", CHOICE(apf.command, command_names));
   b.choice("evaluate_at", "the point q of Eqs. 3 and 6", CHOICE(apf.evaluate_at, force_point_names));
-  b.choice("obstacle_point", "the point q_o of each cluster in Eqs. 3 and 6", CHOICE(apf.obstacle_point, obstacle_point_names));
-  b.number("d_min", "m", 0.0, 10.0, true, "floor on d in the force laws (never NaN)", FIELD(apf.d_min_m));
+  b.choice("obstacle_point", "the point q_o of each cluster in Eqs. 3 and 6", CHOICE(apf.forces.obstacle_point, obstacle_point_names));
+  b.number("d_min", "m", 0.0, 10.0, true, "floor on d in the force laws (never NaN)", FIELD(apf.forces.d_min_m));
   b.number("velocity_gain", "(m/s) or m per unit of F_t", 0.0, 1e6, true, "scales F_t in the command; 1 is literal",
            FIELD(apf.velocity_gain));
   b.choice("velocity_saturation", "how a velocity command is kept within v_max", CHOICE(apf.velocity_saturation, saturation_names));

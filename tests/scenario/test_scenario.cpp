@@ -49,11 +49,11 @@ TEST(Scenario, MinimalFileGetsEveryDefault) {
   EXPECT_DOUBLE_EQ(s.mission.goal_tolerance_m, 0.5);
   EXPECT_TRUE(s.ground);
   // Table I, scenario 1.
-  EXPECT_DOUBLE_EQ(s.apf.k_rt, 153.0);
-  EXPECT_DOUBLE_EQ(s.apf.k_rr, 1720.0);
-  EXPECT_DOUBLE_EQ(s.apf.d0_m, 15.0);
+  EXPECT_DOUBLE_EQ(s.apf.forces.k_rt, 153.0);
+  EXPECT_DOUBLE_EQ(s.apf.forces.k_rr, 1720.0);
+  EXPECT_DOUBLE_EQ(s.apf.forces.d0_m, 15.0);
   EXPECT_DOUBLE_EQ(s.apf.cluster_tolerance_m, 1.0);
-  EXPECT_DOUBLE_EQ(s.apf.f_threshold, 0.2);
+  EXPECT_DOUBLE_EQ(s.apf.forces.f_threshold, 0.2);
   // VLP-16.
   EXPECT_EQ(s.sensor.channels, 16);
   EXPECT_DOUBLE_EQ(s.sensor.fov_v_deg, 30.0);
@@ -77,7 +77,7 @@ apf: {k_rr: 600, f_threshold: 1.6}
   EXPECT_EQ(scenario::to_resolved_yaml(b, 81.0), resolved);
   ASSERT_TRUE(b.time_limit_s.has_value());
   EXPECT_DOUBLE_EQ(*b.time_limit_s, 81.0);
-  EXPECT_DOUBLE_EQ(b.apf.k_rr, 600.0);
+  EXPECT_DOUBLE_EQ(b.apf.forces.k_rr, 600.0);
   ASSERT_EQ(b.obstacles.size(), 3u);
   EXPECT_TRUE(b.obstacles[0].shape.X_WS.isApprox(a.obstacles[0].shape.X_WS));
 }
@@ -87,7 +87,7 @@ TEST(Scenario, OverridesUseScenarioKeys) {
   ASSERT_TRUE(scenario::load_scenario(write_tmp("ov.yaml", kMinimal),
                                       {{"apf.k_rr", "0"}, {"seed", "7"}, {"sensor.noise_std", "0.02"}}, &s)
                   .ok());
-  EXPECT_DOUBLE_EQ(s.apf.k_rr, 0.0);
+  EXPECT_DOUBLE_EQ(s.apf.forces.k_rr, 0.0);
   EXPECT_EQ(s.seed, 7u);
   EXPECT_DOUBLE_EQ(s.sensor.noise_std_m, 0.02);
   EXPECT_NE(load_error(kMinimal, {{"apf.k_rrr", "0"}}).find("apf.k_rrr: unknown key (did you mean 'k_rr'?)"),
