@@ -5,6 +5,7 @@ add_executable(lidar_tests
   ray_caster_test.cpp
   lidar_test.cpp
   backend_agreement_test.cpp)
-target_link_libraries(lidar_tests PRIVATE apfsim_lidar GTest::gtest_main)
+# test_worlds.hpp builds Bullet worlds for the reference caster.
+target_link_libraries(lidar_tests PRIVATE apfsim_lidar PkgConfig::BULLET GTest::gtest_main)
 target_compile_options(lidar_tests PRIVATE ${APFSIM_WARNINGS})
 gtest_discover_tests(lidar_tests DISCOVERY_TIMEOUT 60)

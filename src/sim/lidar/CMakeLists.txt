@@ -8,5 +8,5 @@ add_library(apfsim_lidar STATIC
   embree_ray_caster.cpp
   lidar.cpp
   pcd_writer.cpp)
-target_link_libraries(apfsim_lidar PUBLIC apfsim_sim_geometry PRIVATE embree)
+target_link_libraries(apfsim_lidar PUBLIC apfsim_sim_geometry PRIVATE PkgConfig::BULLET embree)
 target_compile_options(apfsim_lidar PRIVATE ${APFSIM_WARNINGS})
