@@ -65,54 +65,65 @@
 
 namespace apfsim::control {
 
-// Scalar configuration of one chain. Weights and limits are in the chain's
-// units (u: m for a position axis, rad for yaw); the rest is shared timing,
-// constraint-grid, governor, solver and softening settings.
-struct ChainMpcConfig {
+// The settings every chain of a tracker shares: horizon and timing, the
+// input-weight scaling, the constraint grid, the reference governor, the QP
+// solver and the softened re-solve. MpcConfig and ChainMpcConfig both
+// derive from it, so these defaults are written once.
+struct MpcSharedSettings {
   int horizon = 40;           // N, prediction steps
   double dt_first_s = 0.01;   // first step = control period [s]
   double dt_rest_s = 0.2;     // remaining N-1 steps [s]
-
-  // Cost weights.
-  double q_p = 1.0;     // on (p - r)^2                     [1/u^2]
-  double q_v = 0.3;     // on (v - rv)^2, rv = 0 unless given [s^2/u^2]
-  double q_a = 0.0;     // on a^2                           [s^4/u^2]
-  double q_j = 0.0;     // on j^2                           [s^6/u^2]
-  double p_snap = 1e-4; // on s^2 per dt_rest_s             [s^8/u^2]
   bool scale_input_weight_by_dt = true;  // w_k = dt_k / dt_rest_s (see the top of this file)
-
-  // Symmetric box limits.
-  double v_max = 2.0;   // [u/s]
-  double a_max = 1.0;   // [u/s^2]
-  double j_max = 10.0;  // [u/s^3]
-  double s_max = 40.0;  // [u/s^4]
 
   // Extra constraint points between the predicted states (times from now):
   // the next ticks execute the start of the plan on a 10 ms grid, and the
   // 0.2 s grid alone lets the plan cross a bound between two samples or
   // arrive at it with an outward derivative, which makes later ticks
   // infeasible. Defaults: 19 points at 10 ms inside the first long step and
-  // 15 at 50 ms up to 1.21 s. Spacing 0 = off.
+  // 15 at 50 ms up to 1.21 s: 74 points, 222 rows per axis, plus 53
+  // intersample rows (below) = 275 general rows. Spacing 0 = off.
   double fine_constraint_spacing_s = 0.01;
   double fine_constraint_until_s = 0.21;
   double medium_constraint_spacing_s = 0.05;
   double medium_constraint_until_s = 1.21;
   // Rows |a_i + (h_i/2) j_i| <= a_max at points followed by a gap h_i > the
-  // fine spacing (a bounded in continuous time).
+  // fine spacing: with them a stays within a_max in continuous time (no
+  // overshoot hidden between constraint points).
   bool intersample_acceleration_rows = true;
 
   // Reference governor: each reference sample is clipped to within
-  // v_max * (t_i + margin) of the current p. 0 disables.
+  // v_max * (t_i + margin) of the current p. Unreachable references give the
+  // same full-speed plan either way; clipping keeps the QP well scaled and
+  // fast after far-away jumps. 0 disables.
   double reference_clip_margin_s = 1.0;  // [s]
 
   // QP solver.
-  int max_qp_iterations = 500;        // active-set changes per tick
+  int max_qp_iterations = 500;        // active-set changes per chain and tick (cold far
+                                      // jumps need up to ~250; steady tracking 0-2)
   double qp_primal_tolerance = 1e-9;  // row violation accepted [row units]
 
-  // Softened re-solve (only when the hard QP is infeasible).
+  // Softened re-solve (only when the hard QP is infeasible). Penalties are
+  // L1 weights per unit of slack (the L2 weight is the same number).
   double soft_near_until_s = 0.21;  // points up to this time use the near slack [s]
   double soft_penalty_near = 1e6;   // near slacks: effectively hard
   double soft_penalty_far = 1e3;    // far slacks
+};
+
+// Scalar configuration of one chain: its weights and limits, in the chain's
+// units (u: m for a position axis, rad for yaw), and the shared settings.
+struct ChainMpcConfig : MpcSharedSettings {
+  // Cost weights.
+  double q_p = 1.0;     // on (p - r)^2                     [1/u^2]
+  double q_v = 0.3;     // on (v - rv)^2, rv = 0 unless given [s^2/u^2]
+  double q_a = 0.0;     // on a^2                           [s^4/u^2]
+  double q_j = 0.0;     // on j^2                           [s^6/u^2]
+  double p_snap = 1e-4; // on s^2 per dt_rest_s             [s^8/u^2]
+
+  // Symmetric box limits.
+  double v_max = 2.0;   // [u/s]
+  double a_max = 1.0;   // [u/s^2]
+  double j_max = 10.0;  // [u/s^3]
+  double s_max = 40.0;  // [u/s^4]
 };
 
 class ChainMpc {

@@ -11,30 +11,16 @@ bool nonnegative_finite(const Vec3& v) { return v.allFinite() && (v.array() >= 0
 // The scalar config of one axis.
 ChainMpcConfig chain_config(const MpcConfig& c, int ax) {
   ChainMpcConfig a;
-  a.horizon = c.horizon;
-  a.dt_first_s = c.dt_first_s;
-  a.dt_rest_s = c.dt_rest_s;
+  static_cast<MpcSharedSettings&>(a) = c;  // horizon, grid, governor, solver, softening
   a.q_p = c.q_position(ax);
   a.q_v = c.q_velocity(ax);
   a.q_a = c.q_acceleration(ax);
   a.q_j = c.q_jerk(ax);
   a.p_snap = c.p_snap(ax);
-  a.scale_input_weight_by_dt = c.scale_input_weight_by_dt;
   a.v_max = c.v_max_mps(ax);
   a.a_max = c.a_max_mps2(ax);
   a.j_max = c.j_max_mps3(ax);
   a.s_max = c.s_max_mps4(ax);
-  a.fine_constraint_spacing_s = c.fine_constraint_spacing_s;
-  a.fine_constraint_until_s = c.fine_constraint_until_s;
-  a.medium_constraint_spacing_s = c.medium_constraint_spacing_s;
-  a.medium_constraint_until_s = c.medium_constraint_until_s;
-  a.intersample_acceleration_rows = c.intersample_acceleration_rows;
-  a.reference_clip_margin_s = c.reference_clip_margin_s;
-  a.max_qp_iterations = c.max_qp_iterations;
-  a.qp_primal_tolerance = c.qp_primal_tolerance;
-  a.soft_near_until_s = c.soft_near_until_s;
-  a.soft_penalty_near = c.soft_penalty_near;
-  a.soft_penalty_far = c.soft_penalty_far;
   return a;
 }
 

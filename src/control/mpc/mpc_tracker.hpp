@@ -26,11 +26,9 @@
 
 namespace apfsim::control {
 
-struct MpcConfig {
-  int horizon = 40;           // N, prediction steps
-  double dt_first_s = 0.01;   // first step = control period [s]
-  double dt_rest_s = 0.2;     // remaining N-1 steps [s]
-
+// Per-axis weights and limits; horizon, grid, governor, solver and
+// softening settings are the MpcSharedSettings (chain_mpc.hpp).
+struct MpcConfig : MpcSharedSettings {
   // Cost weights per axis (x, y, z).
   Vec3 q_position = Vec3::Constant(1.0);     // on (p - r)^2            [1/m^2]
   Vec3 q_velocity = Vec3::Constant(0.3);     // on (v - rv)^2, rv = 0 unless given [s^2/m^2]
@@ -38,7 +36,6 @@ struct MpcConfig {
   Vec3 q_acceleration = Vec3::Zero();        // on a^2                  [s^4/m^2]
   Vec3 q_jerk = Vec3::Zero();                // on j^2                  [s^6/m^2]
   Vec3 p_snap = Vec3::Constant(1e-4);        // on s^2 per dt_rest_s    [s^8/m^2]
-  bool scale_input_weight_by_dt = true;      // w_k = dt_k / dt_rest_s (see chain_mpc.hpp)
 
   // Box limits per axis (symmetric). v and a normally come from the scenario
   // (set_limits()). j and s suit a 9.5 kg, 1.2 m quad whose attitude loop has
@@ -49,39 +46,6 @@ struct MpcConfig {
   Vec3 a_max_mps2 = Vec3::Constant(1.0);     // [m/s^2] (AxisLimits default)
   Vec3 j_max_mps3 = Vec3::Constant(10.0);    // [m/s^3]
   Vec3 s_max_mps4 = Vec3::Constant(40.0);    // [m/s^4]
-
-  // Extra constraint points between the predicted states (times from now):
-  // the next ticks execute the start of the plan on a 10 ms grid, and the
-  // 0.2 s grid alone lets the plan cross a bound between two samples or
-  // arrive at it with an outward derivative, which makes later ticks
-  // infeasible. Defaults: 19 points at 10 ms inside the first long step and
-  // 15 at 50 ms up to 1.21 s: 74 points, 222 rows per axis, plus 53
-  // intersample rows (below) = 275 general rows. Spacing 0 = off.
-  double fine_constraint_spacing_s = 0.01;
-  double fine_constraint_until_s = 0.21;
-  double medium_constraint_spacing_s = 0.05;
-  double medium_constraint_until_s = 1.21;
-  // Rows |a_i + (h_i/2) j_i| <= a_max at points followed by a gap h_i > the
-  // fine spacing: with them a stays within a_max in continuous time (no
-  // overshoot hidden between constraint points).
-  bool intersample_acceleration_rows = true;
-
-  // Reference governor: each reference sample is clipped to within
-  // v_max * (t_i + margin) of the current position (per axis). Unreachable
-  // references give the same full-speed plan either way; clipping keeps the
-  // QP well scaled and fast after far-away jumps. 0 disables.
-  double reference_clip_margin_s = 1.0;  // [s]
-
-  // QP solver.
-  int max_qp_iterations = 500;               // active-set changes per axis and tick (cold far
-                                             // jumps need up to ~250; steady tracking 0-2)
-  double qp_primal_tolerance = 1e-9;         // row violation accepted [row units]
-
-  // Softened re-solve (only when the hard QP is infeasible). Penalties are
-  // L1 weights per unit of slack (the L2 weight is the same number).
-  double soft_near_until_s = 0.21;     // points up to this time use the near slack [s]
-  double soft_penalty_near = 1e6;      // near slacks: effectively hard
-  double soft_penalty_far = 1e3;       // far slacks
 
   // Sets v_max_mps / a_max_mps2 from the scenario limits.
   void set_limits(const AxisLimits& lim) {
