@@ -73,13 +73,10 @@ std::string method_name(Method m) {
 }
 
 Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
-  std::vector<Vec3> points{s.uav.start_W_m};
-  points.insert(points.end(), s.mission.waypoints_W_m.begin(), s.mission.waypoints_W_m.end());
-  return planning::plan_time_optimal(points, s.uav.limits, planning::ToppraOptions{}, out);
+  return planning::plan_time_optimal(s.route_W_m(), s.uav.limits, planning::ToppraOptions{}, out);
 }
 
 namespace {
-
 
 planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   planning::ApfParams p = s.apf.forces;
@@ -166,9 +163,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
   stack.reset(physics.state(), s.uav.start_yaw_rad);
 
   const planning::ApfParams apf = apf_params(s, options.method);
-  std::vector<Vec3> route{s.uav.start_W_m};
-  route.insert(route.end(), s.mission.waypoints_W_m.begin(), s.mission.waypoints_W_m.end());
-  planning::TrajectoryHeading heading(traj, route);
+  planning::TrajectoryHeading heading(traj, s.route_W_m());
   planning::ApfSupervisor supervisor;
   if (Status st = supervisor.configure(supervisor_config(s, options.method), &traj, stack.reference_offsets_s());
       !st.ok()) {

@@ -12,7 +12,7 @@ namespace apfsim::scenario {
 
 namespace {
 
-constexpr double kMaxCoordinate_m = 1e5;
+using limits::kMaxCoordinate_m;
 constexpr int kMaxCount = 10000;
 constexpr double kMaxGridCells = 16e6;
 constexpr int kDrawsPerObstacle = 200;

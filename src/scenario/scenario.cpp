@@ -40,7 +40,7 @@ using detail::got;
 using detail::Section;
 using detail::shown;
 
-constexpr double kMaxCoordinate_m = 1e5;  // 100 km: beyond this float physics breaks down
+using limits::kMaxCoordinate_m;
 
 
 std::string line_of(const std::string& text, size_t offset) {

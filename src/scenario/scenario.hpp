@@ -133,6 +133,12 @@ struct Scenario {
 
   WorldGeometry world() const;
   const Vec3& goal_W_m() const { return mission.waypoints_W_m.back(); }
+  // The points the trajectory is planned through: the start, then the waypoints.
+  std::vector<Vec3> route_W_m() const {
+    std::vector<Vec3> r{uav.start_W_m};
+    r.insert(r.end(), mission.waypoints_W_m.begin(), mission.waypoints_W_m.end());
+    return r;
+  }
 };
 
 // An override "a.b.c=value" (value parsed as YAML) applied before validation.
@@ -177,6 +183,7 @@ constexpr std::size_t kMaxNodes = 250000;           // after alias expansion
 constexpr double kMaxClearanceTests = 5e6;
 constexpr std::size_t kMaxWorldTriangles = 5000000;
 constexpr std::size_t kMaxNameBytes = 128;          // scenario name (a run directory name)
+constexpr double kMaxCoordinate_m = 1e5;            // 100 km: beyond this float physics breaks down
 }  // namespace limits
 
 // The scenario with every default filled in, as YAML that load_scenario

@@ -11,8 +11,7 @@ namespace {
 
 using Kind = KeySpec::Kind;
 using Value = KeySpec::Value;
-constexpr double kPi_ = 3.14159265358979323846;
-constexpr double kMaxCoordinate_m = 1e5;
+using limits::kMaxCoordinate_m;
 
 Value to_value(double v) { return v; }
 Value to_value(int v) { return static_cast<std::int64_t>(v); }
@@ -191,7 +190,7 @@ std::vector<KeySpec> build() {
   b.vec3("start", "m", -kMaxCoordinate_m, kMaxCoordinate_m, false, "start position; world frame x forward/east, y left/north, z up",
          FIELD(uav.start_W_m))
       .required = true;
-  b.number("start_yaw", "rad", -4 * kPi_, 4 * kPi_, false, "initial heading", FIELD(uav.start_yaw_rad));
+  b.number("start_yaw", "rad", -4 * kPi, 4 * kPi, false, "initial heading", FIELD(uav.start_yaw_rad));
   b.vec3("v_max", "m/s", 0.0, 50.0, true, "per-axis velocity limits (TOPP-RA, MPC, APF saturation)",
          FIELD(uav.limits.v_max_mps))
       .required = true;
