@@ -65,9 +65,13 @@ ApfForces compute_repulsive_forces(const Vec3& q_W_m, double phi_rad, const std:
 ApfForces repulsive_force_single(const Vec3& q_W_m, double phi_rad, const Vec3& q_o_W_m, const Vec3& centroid_W_m,
                                  const ApfParams& params);
 
-// Sec. III-C switch: true when |f_t| >= params.f_threshold.
+// Sec. III-C switch: true when |f_t| >= f_threshold (false for a non-finite
+// f_t). The supervisor (supervisor.hpp) switches with it.
+inline bool apf_active(const ApfForces& forces, double f_threshold) {
+  return forces.f_t.allFinite() && forces.f_t.norm() >= f_threshold;
+}
 inline bool apf_active(const ApfForces& forces, const ApfParams& params) {
-  return forces.f_t.norm() >= params.f_threshold;
+  return apf_active(forces, params.f_threshold);
 }
 
 // Attractive force of the classic Khatib APF baseline (not used by the

@@ -91,13 +91,12 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
   SupervisorTick& k = last_;
   const double t = in.t_s;
   const Vec3& f_t = in.forces.f_t;
-  const double f_norm = f_t.allFinite() ? f_t.norm() : 0.0;
 
   bool active = false;
   if (config_.attraction) {
     active = true;  // the classic APF: the field alone flies the vehicle
   } else {
-    active = f_norm >= (was_active_ ? config_.f_threshold_off : config_.f_threshold);
+    active = apf_active(in.forces, was_active_ ? config_.f_threshold_off : config_.f_threshold);
   }
   k.switched_on = active && !was_active_;
   k.switched_off = !active && was_active_;
