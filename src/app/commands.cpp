@@ -42,6 +42,15 @@ const OptionSpec kCamera{"camera", "EX,EY,EZ,TX,TY,TZ", "auto", "scene.png camer
 const OptionSpec kLogRate{"log-rate", "HZ", "the control rate",
                           "log.csv rows per second: the control rate divided by a whole number (e.g. 10)"};
 
+// The whole of `text` as a finite number.
+bool parse_finite(const std::string& text, double* out) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
 // --log-rate HZ -> the stride for scenario s (1 when absent); false after
 // printing the one-line error.
 bool log_stride_option(const VerbSpec& spec, const ParsedArgs& args, const scenario::Scenario& s, int* stride) {
@@ -275,9 +284,7 @@ int cmd_scan(const VerbSpec& spec, const ParsedArgs& args) {
   double yaw = 0;
   {
     const std::string y = args.get(spec, "yaw");
-    char* end = nullptr;
-    yaw = std::strtod(y.c_str(), &end);
-    if (end == y.c_str() || *end != '\0' || !std::isfinite(yaw)) {
+    if (!parse_finite(y, &yaw)) {
       return bad_input("apfsim scan: --yaw " + y + ": expected a finite number (rad)");
     }
   }
@@ -394,9 +401,7 @@ int cmd_batch(const VerbSpec& spec, const ParsedArgs& args) {
   o.render = args.has("render");
   if (args.has("log-rate")) {
     const std::string text = args.get(spec, "log-rate");
-    char* end = nullptr;
-    o.log_rate_hz = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(o.log_rate_hz) || !(o.log_rate_hz > 0)) {
+    if (!parse_finite(text, &o.log_rate_hz) || !(o.log_rate_hz > 0)) {
       return fail("--log-rate " + text + ": expected a positive number of Hz");
     }
   }
@@ -423,9 +428,7 @@ int cmd_reproduce(const VerbSpec& spec, const ParsedArgs& args) {
   if (!jobs_option(spec, args, &o.jobs, &err)) return fail(err);
   if (args.has("noise")) {
     const std::string text = args.get(spec, "noise");
-    char* end = nullptr;
-    o.noise_std_m = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(o.noise_std_m) || o.noise_std_m < 0) {
+    if (!parse_finite(text, &o.noise_std_m) || o.noise_std_m < 0) {
       return fail("--noise " + text + ": expected a number of metres >= 0");
     }
   }
