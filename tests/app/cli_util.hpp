@@ -15,6 +15,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support/scratch_dir.hpp"
+
 namespace apfsim::test {
 
 struct CliResult {
@@ -22,22 +24,8 @@ struct CliResult {
   std::string err, out;
 };
 
-inline std::filesystem::path tmp_root() {
-  static const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("apfsim_app_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(p);
-  return p;
-}
-
-namespace detail {
-struct RemoveTmpRoot : ::testing::Environment {
-  void TearDown() override {
-    std::error_code ec;
-    std::filesystem::remove_all(tmp_root(), ec);
-  }
-};
-inline const auto* const kRemoveTmpRoot = ::testing::AddGlobalTestEnvironment(new RemoveTmpRoot);
-}  // namespace detail
+// This process's own scratch directory (see support/scratch_dir.hpp).
+inline std::filesystem::path tmp_root() { return scratch_root(); }
 
 // An empty directory path under tmp_root() (removed if it exists).
 inline std::string fresh_dir(const std::string& name) {

@@ -4,6 +4,8 @@
 // the problem, within a second; good files that look odd (BOM, aliases) load.
 #include "scenario/scenario.hpp"
 
+#include "support/scratch_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -144,11 +146,7 @@ mission:
 )";
 
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const auto dir = fs::temp_directory_path() / "apfsim_bad_input_test";
-  fs::create_directories(dir);
-  const auto p = dir / name;
-  std::ofstream(p, std::ios::binary) << text;
-  return p.string();
+  return test::write_scratch("bad_input", name, text);
 }
 
 TEST(GoodInput, Utf8ByteOrderMarkLoads) {

@@ -1,20 +1,22 @@
 #include "scenario/scenario.hpp"
 
+#include "support/scratch_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 using namespace apfsim;
 
 namespace {
 
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "apfsim_scenario_test";
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
-  std::ofstream(p) << text;
-  return p.string();
+  return test::write_scratch("scenario", name, text);
 }
 
 const char* kMinimal = R"(name: minimal
@@ -142,12 +144,35 @@ TEST(Scenario, ResolvedYamlOfAMeshWorldLoadsFromAnotherDirectory) {
   const Status st = scenario::load_scenario("scenarios/s4_maze.yaml", {}, &s);
   std::filesystem::current_path(cwd);
   ASSERT_TRUE(st.ok()) << st.message;
-  const auto dir = std::filesystem::temp_directory_path() / "apfsim_resolved_elsewhere";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "scenario.resolved.yaml").string();
-  std::ofstream(path) << scenario::to_resolved_yaml(s, 100.0);
+  const std::string path =
+      test::write_scratch("resolved_elsewhere", "scenario.resolved.yaml", scenario::to_resolved_yaml(s, 100.0));
   scenario::Scenario b;
   const Status st2 = scenario::load_scenario(path, {}, &b);
   ASSERT_TRUE(st2.ok()) << st2.message;
   EXPECT_EQ(b.obstacles.size(), s.obstacles.size());
+}
+
+// Regression (CI of fc24e02): two tests of this program, run at once by
+// ctest -j2, wrote and loaded the same /tmp/apfsim_scenario_test/bad.yaml, and
+// one read the other's text. Each process now writes under its own directory.
+TEST(ScratchDir, GivenTwoTestProcessesWhenBothWriteTheSameNameThenNeitherSeesTheOther) {
+  const std::string mine = write_tmp("bad.yaml", "written by the parent\n");
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // A fresh process: its scratch root must be its own (reset the cached one).
+    test::detail::scratch_root_slot().clear();
+    const std::string theirs = write_tmp("bad.yaml", "written by the child\n");
+    ::_exit(theirs == mine ? 1 : 0);
+  }
+  int wstatus = 0;
+  ASSERT_EQ(::waitpid(child, &wstatus, 0), child);
+  ASSERT_TRUE(WIFEXITED(wstatus));
+  EXPECT_EQ(WEXITSTATUS(wstatus), 0) << "the child wrote to the parent's path " << mine;
+  std::ifstream in(mine);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), "written by the parent\n");
+  std::error_code ec;
+  std::filesystem::remove_all(test::scratch_dir_for("test", static_cast<long>(child)), ec);
 }

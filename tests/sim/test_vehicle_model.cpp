@@ -1,5 +1,7 @@
 #include "sim/vehicle_model.hpp"
 
+#include "support/scratch_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -29,11 +31,7 @@ TEST(VehicleModel, KopterworxLoadsWithPaperDimensions) {
 
 namespace {
 std::string write_tmp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "apfsim_vm_test";
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
-  std::ofstream(p) << text;
-  return p.string();
+  return test::write_scratch("vm", name, text);
 }
 }  // namespace
 
