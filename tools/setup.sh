@@ -17,6 +17,8 @@ PACKAGES=(
   libpng-dev               # render: PNG output
   fonts-dejavu-core        # render: plot labels (cairo "DejaVu Sans")
   libyaml-cpp-dev          # scenario files
+  nlohmann-json3-dev       # app: summary.json and the other JSON documents
+  libfmt-dev               # app: number and message formatting
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
   libgtest-dev libgmock-dev
   libbenchmark-dev

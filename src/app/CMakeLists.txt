@@ -1,11 +1,16 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp run_metrics.cpp sensing.cpp)
+  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp json_io.cpp output_json.cpp report.cpp reproduce.cpp run_metrics.cpp sensing.cpp summary_json.cpp)
 # `apfsim reproduce` finds the paper's scenario files here by default.
 target_compile_definitions(apfsim_app PRIVATE APFSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(apfsim_app PUBLIC
   apfsim_scenario apfsim_planning apfsim_control apfsim_perception apfsim_lidar apfsim_sim apfsim_render)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+# json_io.hpp is part of the app library's interface (summary_json.hpp); fmt
+# formats numbers and messages inside it.
+target_link_libraries(apfsim_app PUBLIC nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 target_compile_options(apfsim_app PRIVATE ${APFSIM_WARNINGS})
 
 add_executable(apfsim main.cpp)

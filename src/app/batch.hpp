@@ -13,7 +13,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,10 +44,11 @@ std::vector<BatchJob> shard_slice(const std::vector<BatchJob>& all, int k, int n
 
 // One row of results.csv: identity plus every summary.json field, as the
 // JSON text wrote it (numbers verbatim, strings unescaped, null as "").
+// One finished run of a batch: where it is and its summary.json.
 struct BatchRow {
-  std::string scenario, method, status, run_dir;
-  std::uint64_t seed = 0;
-  std::map<std::string, std::string> fields;  // summary.json key -> value
+  std::string run_dir;  // relative to the batch directory
+  RunSummary summary;
+  // A numeric summary field by key (see summary_number).
   std::optional<double> number(const std::string& key) const;
 };
 

@@ -4,6 +4,7 @@
 
 #include "app/files.hpp"
 #include "app/report.hpp"
+#include "app/summary_json.hpp"
 #include "render/bar_plot.hpp"
 
 #include <unistd.h>
@@ -29,95 +30,7 @@ using batch_detail::parse_u64;
 
 namespace {
 
-int method_rank(const std::string& m) {
-  if (m == "modified") return 0;
-  if (m == "conventional") return 1;
-  if (m == "khatib") return 2;
-  return 3;
-}
-
-// ---------------------------------------------------------------- summary.json
-
-// Reads the flat JSON object summary_json writes: string, number, boolean
-// and null values. Numbers, booleans and null keep their text ("" for null).
-bool parse_flat_json(const std::string& t, std::vector<std::pair<std::string, std::string>>* out) {
-  size_t i = 0;
-  auto ws = [&] {
-    while (i < t.size() && (t[i] == ' ' || t[i] == '\n' || t[i] == '\r' || t[i] == '\t')) ++i;
-  };
-  auto str = [&](std::string* s) {
-    if (i >= t.size() || t[i] != '"') return false;
-    ++i;
-    s->clear();
-    while (i < t.size() && t[i] != '"') {
-      if (t[i] == '\\') {
-        if (++i >= t.size()) return false;
-        const char e = t[i];
-        if (e == 'n') *s += '\n';
-        else if (e == 'r') *s += '\r';
-        else if (e == 't') *s += '\t';
-        else if (e == 'u') {
-          if (i + 4 >= t.size()) return false;
-          const unsigned cp = static_cast<unsigned>(std::strtoul(t.substr(i + 1, 4).c_str(), nullptr, 16));
-          *s += static_cast<char>(cp < 0x80 ? cp : '?');
-          i += 4;
-        } else {
-          *s += e;
-        }
-        ++i;
-      } else {
-        *s += t[i++];
-      }
-    }
-    if (i >= t.size()) return false;
-    ++i;
-    return true;
-  };
-  ws();
-  if (i >= t.size() || t[i] != '{') return false;
-  ++i;
-  ws();
-  if (i < t.size() && t[i] == '}') return true;
-  while (true) {
-    ws();
-    std::string k, v;
-    if (!str(&k)) return false;
-    ws();
-    if (i >= t.size() || t[i] != ':') return false;
-    ++i;
-    ws();
-    if (i < t.size() && t[i] == '"') {
-      if (!str(&v)) return false;
-    } else {
-      const size_t b = i;
-      while (i < t.size() && t[i] != ',' && t[i] != '}' && t[i] != '\n' && t[i] != ' ') ++i;
-      v = t.substr(b, i - b);
-      if (v.empty()) return false;
-      if (v == "null") v.clear();
-    }
-    out->emplace_back(k, v);
-    ws();
-    if (i >= t.size()) return false;
-    if (t[i] == ',') {
-      ++i;
-      continue;
-    }
-    if (t[i] == '}') return true;
-    return false;
-  }
-}
-
-// The summary.json keys in the order summary_json writes them.
-const std::vector<std::string>& summary_keys() {
-  static const std::vector<std::string> keys = [] {
-    std::vector<std::pair<std::string, std::string>> kv;
-    parse_flat_json(summary_json(RunSummary{}), &kv);
-    std::vector<std::string> k;
-    for (const auto& p : kv) k.push_back(p.first);
-    return k;
-  }();
-  return keys;
-}
+int method_rank(Method m) { return static_cast<int>(m); }
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
@@ -169,14 +82,15 @@ CellStats cell_stats(const std::vector<const BatchRow*>& rows) {
   CellStats c;
   for (const BatchRow* r : rows) {
     ++c.n;
-    if (r->status == "reached_goal") {
+    const RunStatus st = r->summary.status;
+    if (st == RunStatus::kReachedGoal) {
       ++c.success;
       if (auto t = r->number("time_to_goal_s")) c.time_to_goal.push_back(*t);
       const auto len = r->number("path_length_m"), plan = r->number("planned_length_m");
       if (len && plan && *plan > 0) c.path_ratio.push_back(*len / *plan);
-    } else if (r->status == "collision") {
+    } else if (st == RunStatus::kCollision) {
       ++c.collision;
-    } else if (r->status == "timeout") {
+    } else if (st == RunStatus::kTimeout) {
       ++c.timeout;
     } else {
       ++c.other;
@@ -208,53 +122,46 @@ std::string table_row(const std::string& method, const CellStats& c) {
 
 }  // namespace
 
-std::optional<double> BatchRow::number(const std::string& key) const {
-  const auto it = fields.find(key);
-  if (it == fields.end() || it->second.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
+std::optional<double> BatchRow::number(const std::string& key) const { return summary_number(summary, key); }
 
 bool read_run_row(const std::string& batch_dir, const std::string& run_dir, BatchRow* out, std::string* error) {
   const std::string path = batch_dir + "/" + run_dir + "/summary.json";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": not found";
+  Json j;
+  if (!read_json_file(path, &j, error)) {
+    if (error->find(": not valid JSON") != std::string::npos) *error = path + ": not a summary (malformed JSON)";
     return false;
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::vector<std::pair<std::string, std::string>> kv;
-  if (!parse_flat_json(ss.str(), &kv)) {
-    *error = path + ": not a summary (malformed JSON)";
+  BatchRow r;
+  r.run_dir = run_dir;
+  std::string why;
+  if (!summary_from_json(j, &r.summary, &why)) {
+    *error = path + ": not a summary (" + why + ")";
     return false;
   }
-  *out = BatchRow{};
-  out->run_dir = run_dir;
-  for (auto& p : kv) out->fields[p.first] = p.second;
-  out->scenario = out->fields["scenario"];
-  out->method = out->fields["method"];
-  out->status = out->fields["status"];
-  std::uint64_t seed = 0;
-  if (out->scenario.empty() || out->method.empty() || out->status.empty() || !parse_u64(out->fields["seed"], &seed)) {
-    *error = path + ": not a summary (no scenario, method, seed or status)";
-    return false;
-  }
-  out->seed = seed;
+  *out = std::move(r);
   return true;
 }
 
 void sort_rows(std::vector<BatchRow>* rows) {
   std::stable_sort(rows->begin(), rows->end(), [](const BatchRow& a, const BatchRow& b) {
-    if (a.scenario != b.scenario) return a.scenario < b.scenario;
-    const int ra = method_rank(a.method), rb = method_rank(b.method);
-    if (ra != rb) return ra < rb;
-    if (a.method != b.method) return a.method < b.method;
-    return a.seed < b.seed;
+    const RunSummary &x = a.summary, &y = b.summary;
+    if (x.scenario != y.scenario) return x.scenario < y.scenario;
+    if (x.method != y.method) return method_rank(x.method) < method_rank(y.method);
+    return x.seed < y.seed;
   });
 }
+
+namespace {
+
+// A summary.json value as a results.csv cell: strings as they are, null
+// empty, numbers and booleans as written in the file.
+std::string csv_value(const Json& v) {
+  if (v.is_string()) return csv_cell(v.get<std::string>());
+  if (v.is_null()) return "";
+  return json_scalar_text(v);
+}
+
+}  // namespace
 
 std::string results_csv(const std::vector<BatchRow>& rows) {
   static const std::set<std::string> identity = {"scenario", "method", "seed", "status"};
@@ -264,12 +171,11 @@ std::string results_csv(const std::vector<BatchRow>& rows) {
   }
   csv += "\n";
   for (const auto& r : rows) {
-    csv += csv_cell(r.scenario) + "," + csv_cell(r.method) + "," + std::to_string(r.seed) + "," + csv_cell(r.status) +
-           "," + csv_cell(r.run_dir);
+    const Json j = summary_to_json(r.summary);
+    csv += csv_value(j["scenario"]) + "," + csv_value(j["method"]) + "," + csv_value(j["seed"]) + "," +
+           csv_value(j["status"]) + "," + csv_cell(r.run_dir);
     for (const auto& k : summary_keys()) {
-      if (identity.count(k)) continue;
-      const auto it = r.fields.find(k);
-      csv += "," + (it == r.fields.end() ? std::string() : csv_cell(it->second));
+      if (!identity.count(k)) csv += "," + csv_value(j[k]);
     }
     csv += "\n";
   }
@@ -279,15 +185,16 @@ std::string results_csv(const std::vector<BatchRow>& rows) {
 std::string report_markdown(const std::vector<BatchRow>& rows_in) {
   std::vector<BatchRow> rows = rows_in;
   sort_rows(&rows);
-  std::vector<std::string> scenarios, methods;
+  std::vector<std::string> scenarios;
+  std::vector<Method> methods;
   std::vector<std::uint64_t> seeds;
-  for (const auto& r : rows) {
+  for (const auto& row : rows) {
+    const RunSummary& r = row.summary;
     if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
     if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
     seeds.push_back(r.seed);
   }
-  std::stable_sort(methods.begin(), methods.end(),
-                   [](const std::string& a, const std::string& b) { return method_rank(a) < method_rank(b); });
+  std::stable_sort(methods.begin(), methods.end(), [](Method a, Method b) { return method_rank(a) < method_rank(b); });
   std::string md = "# Batch report\n\n";
   md += std::to_string(rows.size()) + " runs: " + std::to_string(scenarios.size()) + " scenario" +
         (scenarios.size() == 1 ? "" : "s") + " x " + std::to_string(methods.size()) + " method" +
@@ -301,9 +208,9 @@ std::string report_markdown(const std::vector<BatchRow>& rows_in) {
     for (const auto& m : methods) {
       std::vector<const BatchRow*> cell;
       for (const auto& r : rows) {
-        if (r.method == m && (scenario.empty() || r.scenario == scenario)) cell.push_back(&r);
+        if (r.summary.method == m && (scenario.empty() || r.summary.scenario == scenario)) cell.push_back(&r);
       }
-      if (!cell.empty()) md += table_row(m, cell_stats(cell));
+      if (!cell.empty()) md += table_row(method_name(m), cell_stats(cell));
     }
   };
   for (const auto& s : scenarios) section(s, s);
@@ -324,19 +231,21 @@ bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& ro
   spec.y_min = 0.0;
   spec.y_max = 1.1;
   std::vector<std::string> scenarios;
-  for (const auto& r : rows) {
+  std::vector<Method> methods;
+  for (const auto& row : rows) {
+    const RunSummary& r = row.summary;
     if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
-    if (std::find(spec.series.begin(), spec.series.end(), r.method) == spec.series.end()) spec.series.push_back(r.method);
+    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
   }
-  std::stable_sort(spec.series.begin(), spec.series.end(),
-                   [](const std::string& a, const std::string& b) { return method_rank(a) < method_rank(b); });
+  std::stable_sort(methods.begin(), methods.end(), [](Method a, Method b) { return method_rank(a) < method_rank(b); });
+  for (Method m : methods) spec.series.push_back(method_name(m));
   for (const auto& s : scenarios) {
     render::BarGroup g;
     g.label = s;
-    for (const auto& m : spec.series) {
+    for (Method m : methods) {
       std::vector<const BatchRow*> cell;
       for (const auto& r : rows) {
-        if (r.scenario == s && r.method == m) cell.push_back(&r);
+        if (r.summary.scenario == s && r.summary.method == m) cell.push_back(&r);
       }
       const CellStats c = cell_stats(cell);
       if (c.n == 0) {

@@ -186,7 +186,7 @@ int run_batch(const BatchOptions& o) {
     BatchRow r;
     std::string e;
     if (fs::exists(o.out_dir + "/" + jobs[i].run_dir + "/summary.json") && read_run_row(o.out_dir, jobs[i].run_dir, &r, &e)) {
-      progress.add_done(method_index(jobs[i].method), r.status == "reached_goal", true);
+      progress.add_done(method_index(jobs[i].method), r.summary.status == RunStatus::kReachedGoal, true);
       rows[i] = std::move(r);
     } else {
       todo.push_back(i);
@@ -255,7 +255,7 @@ int run_batch(const BatchOptions& o) {
         progress.message("batch: " + tag + ": " + e);
         continue;
       }
-      progress.add_done(method_index(job.method), r.status == "reached_goal", false);
+      progress.add_done(method_index(job.method), r.summary.status == RunStatus::kReachedGoal, false);
       rows[i] = std::move(r);
       done_cv.notify_all();
     }

@@ -3,7 +3,7 @@
 #include "app/batch.hpp"
 #include "app/files.hpp"
 #include "app/flight.hpp"
-#include "app/json.hpp"
+#include "app/output_json.hpp"
 #include "app/report.hpp"
 #include "app/reproduce.hpp"
 #include "app/sensing.hpp"
@@ -181,9 +181,9 @@ void print_summary_line(const RunSummary& r, const std::string& dir) {
 }
 
 // Runs one flight into dir; returns the exit code. `summary` receives the
-// summary JSON text.
+// run's summary.
 int run_one(const scenario::Scenario& s, Method method, const std::string& dir, bool save_clouds,
-            const RenderOptions& render, std::string* summary, const FaultInjection& fault = {},
+            const RenderOptions& render, RunSummary* summary, const FaultInjection& fault = {},
             int log_stride = 1) {
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
@@ -206,7 +206,7 @@ int run_one(const scenario::Scenario& s, Method method, const std::string& dir, 
     return 1;
   }
   print_summary_line(result.summary, dir);
-  if (summary) *summary = summary_json(result.summary);
+  if (summary) *summary = result.summary;
   return 0;
 }
 
@@ -241,19 +241,13 @@ int cmd_compare(const VerbSpec& spec, const ParsedArgs& args) {
   int stride = 1;
   if (!log_stride_option(spec, args, s, &stride)) return 2;
   const std::string dir = args.has("out") ? args.get(spec, "out") : "runs/" + s.name + "-compare";
-  std::string js_mod, js_conv;
+  RunSummary js_mod, js_conv;
   if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod, {}, stride); rc != 0) return rc;
   if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv, {}, stride); rc != 0) {
     return rc;
   }
-  JsonWriter j;
-  j.begin_object();
-  j.key("scenario").value(s.name);
-  j.key("modified").raw(js_mod.substr(0, js_mod.size() - 1));
-  j.key("conventional").raw(js_conv.substr(0, js_conv.size() - 1));
-  j.end_object();
   std::string err;
-  if (!write_file_atomic(dir + "/compare.json", j.str(), &err)) {
+  if (!write_file_atomic(dir + "/compare.json", dump_json(compare_to_json(s.name, js_mod, js_conv)), &err)) {
     std::cerr << "apfsim compare: " << err << "\n";
     return 1;
   }
@@ -303,23 +297,7 @@ int cmd_scan(const VerbSpec& spec, const ParsedArgs& args) {
     std::cerr << "apfsim scan: " << st.message << "\n";
     return 1;
   }
-  JsonWriter j;
-  j.begin_object();
-  j.key("rays").value(scan.rays);
-  j.key("hits").value(scan.hits);
-  j.key("clusters").begin_array();
-  for (const auto& o : obstacles) {
-    j.begin_object();
-    j.key("centroid").vec3(o.centroid_W_m);
-    j.key("nearest").vec3(o.nearest_W_m);
-    j.key("points").value(o.points);
-    j.key("min").vec3(o.min_W_m);
-    j.key("max").vec3(o.max_W_m);
-    j.end_object();
-  }
-  j.end_array();
-  j.end_object();
-  if (!write_file_atomic(dir + "/clusters.json", j.str(), &err)) {
+  if (!write_file_atomic(dir + "/clusters.json", dump_json(clusters_to_json(scan.rays, scan.hits, obstacles)), &err)) {
     std::cerr << "apfsim scan: " << err << "\n";
     return 1;
   }

@@ -2,7 +2,6 @@
 
 #include "app/flight_stack.hpp"
 #include "app/run_metrics.hpp"
-#include "app/json.hpp"
 #include "app/sensing.hpp"
 #include "sim/clearance.hpp"
 #include "sim/physics_world.hpp"

@@ -101,6 +101,6 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
 
 std::string log_csv_header();
 std::string log_csv_row(const LogRow& r);
-std::string summary_json(const RunSummary& s);
+// summary.json: app/summary_json.hpp.
 
 }  // namespace apfsim::app

@@ -1,6 +1,5 @@
-// Log rows and the summary JSON.
+// Log rows (log.csv).
 #include "app/flight.hpp"
-#include "app/json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,39 +54,6 @@ std::string log_csv_row(const LogRow& r) {
   std::snprintf(buf, sizeof buf, "%.6g\n", r.sp_yaw_rad);
   s += buf;
   return s;
-}
-
-std::string summary_json(const RunSummary& s) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("scenario").value(s.scenario);
-  j.key("method").value(method_name(s.method));
-  j.key("seed").value(s.seed);
-  j.key("status").value(run_status_name(s.status));
-  j.key("reached_goal").value(s.reached_goal);
-  j.key("collided").value(s.collided);
-  j.key("oscillation").value(s.oscillation);
-  j.key("time_to_goal_s").value(s.time_to_goal_s);
-  j.key("planned_duration_s").value(s.planned_duration_s);
-  j.key("sim_time_s").value(s.sim_time_s);
-  j.key("path_length_m").value(s.path_length_m);
-  j.key("planned_length_m").value(s.planned_length_m);
-  j.key("min_clearance_m").value(s.min_clearance_m);
-  j.key("max_deviation_m").value(s.max_deviation_m);
-  j.key("final_distance_m").value(s.final_distance_m);
-  j.key("apf_active_s").value(s.apf_active_s);
-  j.key("apf_activations").value(s.apf_activations);
-  j.key("returned_to_trajectory").value(s.returned_to_trajectory);
-  j.key("wall_time_s").value(s.wall_time_s);
-  j.key("real_time_factor").value(s.real_time_factor);
-  j.key("message").value(s.message);
-  j.key("time_limit_s").value(s.time_limit_s);
-  j.key("collision_obstacle").value(s.collision_obstacle);
-  j.key("scans").value(s.scans);
-  j.key("perception_ms_per_scan").value(s.perception_ms_per_scan);
-  j.key("approach_reversals").value(s.approach_reversals);
-  j.end_object();
-  return j.str();
 }
 
 }  // namespace apfsim::app

@@ -1,5 +1,8 @@
 #include "app/report.hpp"
 
+#include "app/json_io.hpp"
+#include "app/summary_json.hpp"
+
 #include "app/files.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
@@ -92,17 +95,13 @@ bool read_series(const std::string& path, RunSeries* out, std::string* error) {
   return true;
 }
 
-// A string field of a summary.json written by summary_json ("?" if absent).
+// A string field of a summary.json ("?" if it cannot be read or is absent).
 std::string read_summary_field(const std::string& summary_path, const std::string& key) {
-  std::ifstream in(summary_path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string t = ss.str();
-  const std::string tag = "\"" + key + "\": \"";
-  const auto k = t.find(tag);
-  if (k == std::string::npos) return "?";
-  const auto b = k + tag.size();
-  return t.substr(b, t.find('"', b) - b);
+  Json j;
+  std::string err;
+  if (!read_json_file(summary_path, &j, &err) || !j.is_object()) return "?";
+  const auto it = j.find(key);
+  return it != j.end() && it->is_string() ? it->get<std::string>() : "?";
 }
 
 std::string read_status(const std::string& summary_path) { return read_summary_field(summary_path, "status"); }

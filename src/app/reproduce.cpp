@@ -1,7 +1,7 @@
 #include "app/reproduce.hpp"
 
 #include "app/files.hpp"
-#include "app/json.hpp"
+#include "app/json_io.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -14,15 +14,11 @@ namespace apfsim::app {
 
 namespace {
 
-bool flag(const BatchRow& r, const std::string& key) {
-  const auto it = r.fields.find(key);
-  return it != r.fields.end() && it->second == "true";
-}
 double num(const BatchRow& r, const std::string& key, double otherwise) {
   const std::optional<double> v = r.number(key);
   return v ? *v : otherwise;
 }
-bool reached(const BatchRow& r) { return r.status == "reached_goal"; }
+bool reached(const BatchRow& r) { return r.summary.status == RunStatus::kReachedGoal; }
 
 std::string fixed(double v, int digits = 2) {
   char buf[64];
@@ -45,10 +41,10 @@ const std::vector<Claim>& paper_claims() {
       {"s1_conventional_stalls",
        "S1: the conventional APF gets stuck in the local minimum and oscillates in x (Figs. 3-4)", "s1_wall",
        Method::kConventional, "not reached, `oscillation` true", "final_distance_m",
-       [](const BatchRow& r) { return !reached(r) && flag(r, "oscillation"); }},
+       [](const BatchRow& r) { return !reached(r) && r.summary.oscillation; }},
       {"s1_modified_avoids", "S1: the modified APF flies round the wall and reaches the goal, without returning to the trajectory",
        "s1_wall", Method::kModified, "reached, no collision, `returned_to_trajectory` false", "time_to_goal_s",
-       [](const BatchRow& r) { return reached(r) && !flag(r, "collided") && !flag(r, "returned_to_trajectory"); }},
+       [](const BatchRow& r) { return reached(r) && !r.summary.collided && !r.summary.returned_to_trajectory; }},
       {"s1_modified_standoff", "S1: \"flies around the obstacle with a distance of nearly 5 m\"", "s1_wall",
        Method::kModified, "min clearance in [4, 6] m", "min_clearance_m",
        [](const BatchRow& r) {
@@ -59,21 +55,21 @@ const std::vector<Claim>& paper_claims() {
        "s2_small_obstacles", Method::kModified, "reached, `returned_to_trajectory` true, max deviation <= 3 m",
        "max_deviation_m",
        [](const BatchRow& r) {
-         return reached(r) && flag(r, "returned_to_trajectory") && num(r, "max_deviation_m", 1e9) <= 3.0;
+         return reached(r) && r.summary.returned_to_trajectory && num(r, "max_deviation_m", 1e9) <= 3.0;
        }},
       {"s3_avoids", "S3: large deviations among the cylinders, no return to the trajectory, the goal reached (Fig. 6)",
        "s3_cylinders", Method::kModified,
        "reached, no collision, `returned_to_trajectory` false, max deviation >= 2 m", "max_deviation_m",
        [](const BatchRow& r) {
-         return reached(r) && !flag(r, "collided") && !flag(r, "returned_to_trajectory") &&
+         return reached(r) && !r.summary.collided && !r.summary.returned_to_trajectory &&
                 num(r, "max_deviation_m", 0.0) >= 2.0;
        }},
       {"s4_avoids", "S4: large deviations in the maze, the goal reached (Fig. 7)", "s4_maze", Method::kModified,
        "reached, no collision", "time_to_goal_s",
-       [](const BatchRow& r) { return reached(r) && !flag(r, "collided"); }},
+       [](const BatchRow& r) { return reached(r) && !r.summary.collided; }},
       {"s5_experiment_avoids", "S5 (Sec. V): the real-world run avoids the wall on its trajectory", "s5_experiment",
        Method::kModified, "reached, no collision", "min_clearance_m",
-       [](const BatchRow& r) { return reached(r) && !flag(r, "collided"); }},
+       [](const BatchRow& r) { return reached(r) && !r.summary.collided; }},
   };
   return claims;
 }
@@ -85,7 +81,7 @@ std::vector<ClaimResult> evaluate_claims(const std::vector<BatchRow>& rows) {
     r.claim = &c;
     std::vector<double> figures;
     for (const BatchRow& row : rows) {
-      if (row.scenario != c.scenario || row.method != method_name(c.method)) continue;
+      if (row.summary.scenario != c.scenario || row.summary.method != c.method) continue;
       ++r.runs;
       if (c.holds(row)) ++r.holds_in;
       if (const std::optional<double> v = row.number(c.figure)) figures.push_back(*v);
@@ -145,38 +141,28 @@ std::string reproduction_markdown(const std::string& command, const std::vector<
 
 std::string reproduction_json(const std::string& command, const std::vector<std::uint64_t>& seeds,
                               double noise_std_m, const std::vector<ClaimResult>& results) {
-  JsonWriter j;
-  j.begin_object();
-  j.key("command").value(command);
-  j.key("seeds").begin_array();
-  for (std::uint64_t s : seeds) j.value(s);
-  j.end_array();
-  j.key("noise_std_m").value(noise_std_m);
-  j.key("holds_fraction").value(kClaimHoldsFraction);
-  j.key("claims").begin_array();
+  Json claims = Json::array();
   for (const auto& r : results) {
     const Claim& c = *r.claim;
-    j.begin_object();
-    j.key("id").value(c.id);
-    j.key("statement").value(c.statement);
-    j.key("scenario").value(c.scenario);
-    j.key("method").value(method_name(c.method));
-    j.key("check").value(c.check);
-    j.key("runs").value(r.runs);
-    j.key("holds_in").value(r.holds_in);
-    j.key("holds").value(r.holds);
-    j.key("measured").begin_object();
-    j.key("figure").value(c.figure);
-    j.key("runs").value(r.figure_runs);
-    j.key("median").value(r.median);
-    j.key("min").value(r.min);
-    j.key("max").value(r.max);
-    j.end_object();
-    j.end_object();
+    claims.push_back(Json{{"id", c.id},
+                          {"statement", c.statement},
+                          {"scenario", c.scenario},
+                          {"method", method_name(c.method)},
+                          {"check", c.check},
+                          {"runs", r.runs},
+                          {"holds_in", r.holds_in},
+                          {"holds", r.holds},
+                          {"measured", Json{{"figure", c.figure},
+                                            {"runs", r.figure_runs},
+                                            {"median", json_number(r.median)},
+                                            {"min", json_number(r.min)},
+                                            {"max", json_number(r.max)}}}});
   }
-  j.end_array();
-  j.end_object();
-  return j.str();
+  return dump_json(Json{{"command", command},
+                        {"seeds", seeds},
+                        {"noise_std_m", json_number(noise_std_m)},
+                        {"holds_fraction", json_number(kClaimHoldsFraction)},
+                        {"claims", claims}});
 }
 
 std::string default_scenario_dir() { return std::string(APFSIM_SCENARIO_DIR); }

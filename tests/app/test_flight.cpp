@@ -1,4 +1,5 @@
 // The closed loop without obstacles: TOPP-RA -> MPC -> PID -> Bullet.
+#include "app/summary_json.hpp"
 #include "test_util.hpp"
 
 #include <cmath>

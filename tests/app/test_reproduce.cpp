@@ -2,6 +2,7 @@
 // holds-in count and the 90% rule), and the verb end to end over 2 seeds
 // with a 3 s time limit (the JSON's shape, not the paper's figures).
 #include "app/reproduce.hpp"
+#include "app/summary_json.hpp"
 #include "cli_util.hpp"
 
 #include <gtest/gtest.h>
@@ -11,14 +12,16 @@ using namespace apfsim::test;
 
 namespace {
 
+// A row as read from a summary.json holding `fields` (as JSON text values)
+// besides the identity keys.
 app::BatchRow row(const std::string& scenario, const std::string& method, const std::string& status,
-                  std::map<std::string, std::string> fields) {
+                  const std::map<std::string, std::string>& fields) {
+  app::Json j{{"scenario", scenario}, {"method", method}, {"seed", 1u}, {"status", status},
+              {"reached_goal", status == "reached_goal"}};
+  for (const auto& [k, v] : fields) j[k] = app::Json::parse(v);
   app::BatchRow r;
-  r.scenario = scenario;
-  r.method = method;
-  r.status = status;
-  r.fields = std::move(fields);
-  r.fields["reached_goal"] = status == "reached_goal" ? "true" : "false";
+  std::string err;
+  EXPECT_TRUE(app::summary_from_json(j, &r.summary, &err)) << err;
   return r;
 }
 
