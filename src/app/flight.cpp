@@ -139,7 +139,7 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
 
   // Vehicle and world.
   sim::VehicleModel vehicle;
-  if (Status st = sim::load_vehicle_model(s.uav.urdf, &vehicle); !st.ok()) {
+  if (Status st = sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vehicle); !st.ok()) {
     return Status::Error(st.code, s.path + ": uav.urdf: " + st.message);
   }
   const WorldGeometry world = s.world();

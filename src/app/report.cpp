@@ -134,7 +134,7 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
     scene.world = world;
     scene.title = title;
     sim::VehicleModel vm;
-    if (sim::load_vehicle_model(s.uav.urdf, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
+    if (sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
     const size_t n = series.p_W_m.size();
     if (n > 0) {
       const size_t ghosts = 5;

@@ -69,6 +69,18 @@ struct RotorParams {
   double drag_torque_coeff_m = 0.016;  // yaw reaction torque = coeff * thrust  [N m / N]
 };
 
+// The rotor constants URDF cannot express (rotors.yaml beside the URDF; read
+// and validated by the scenario loader, applied by sim::load_vehicle_model).
+struct RotorConstants {
+  std::string source;               // the file they came from, for messages
+  double thrust_max_N = 50.0;       // max thrust of one rotor
+  double time_constant_s = 0.05;    // first-order motor lag
+  double drag_torque_coeff_m = 0.016;  // yaw reaction torque per N of thrust [N m / N]
+  Vec3 linear_drag_Nspm = Vec3(0.3, 0.3, 0.5);  // F_drag = -c .* v (world axes) [N s/m]
+  // Rotor link names with their spin (+1 ccw seen from above, -1 cw), in file order.
+  std::vector<std::pair<std::string, int>> spin_dir;
+};
+
 // Vehicle parameters shared by physics and control (from URDF + rotor YAML).
 struct VehicleParams {
   double mass_kg = 9.5;

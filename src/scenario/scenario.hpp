@@ -28,6 +28,7 @@ using ClusteringBackend = perception::ClusteringBackend;   // perception.backend
 struct UavSpec {
   std::string urdf;          // resolved absolute path; default: built-in Kopterworx
   std::string urdf_as_written;  // "" when defaulted
+  RotorConstants rotors;     // rotors.yaml beside the URDF, as loaded (scenario/rotors.hpp)
   Vec3 start_W_m = Vec3(0, 0, 2);
   double start_yaw_rad = 0.0;
   AxisLimits limits;         // v_max, a_max per axis

@@ -3,7 +3,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET GLOBAL bullet)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 find_package(assimp REQUIRED)
-find_package(yaml-cpp REQUIRED)
 
 # Exact clearance, the distance from a point to the world's shapes: pure
 # Eigen geometry, usable without Bullet.
@@ -24,6 +23,6 @@ endif()
 
 # The vehicle (URDF + rotor constants) and the physics world.
 add_library(apfsim_sim STATIC vehicle_model.cpp physics_world.cpp)
-target_link_libraries(apfsim_sim PUBLIC apfsim_sim_geometry PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM yaml-cpp)
+target_link_libraries(apfsim_sim PUBLIC apfsim_sim_geometry PRIVATE PkgConfig::BULLET PkgConfig::URDFDOM)
 target_compile_definitions(apfsim_sim PRIVATE APFSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_compile_options(apfsim_sim PRIVATE ${APFSIM_WARNINGS})

@@ -5,7 +5,6 @@
 #include <Eigen/Eigenvalues>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <filesystem>
@@ -63,7 +62,7 @@ bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
 }  // namespace
 
-Status load_vehicle_model(const std::string& urdf_path, VehicleModel* out) {
+Status load_urdf_model(const std::string& urdf_path, VehicleModel* out) {
   *out = VehicleModel{};
   out->urdf_path = urdf_path;
   std::ifstream in(urdf_path);
@@ -118,6 +117,8 @@ Status load_vehicle_model(const std::string& urdf_path, VehicleModel* out) {
     X.translation() -= com_R;
     return X;
   };
+  out->link_poses_B.clear();
+  for (const auto& [name, link] : model->links_) out->link_poses_B[name] = X_BL(name);
 
   // Collision geometry.
   Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
@@ -190,67 +191,43 @@ Status load_vehicle_model(const std::string& urdf_path, VehicleModel* out) {
     for (auto& v : out->visual_mesh.vertices_m) v = (X * v.cast<double>()).cast<float>();
   }
 
-  // Rotor constants.
-  const fs::path rotors_path = dir / "rotors.yaml";
-  out->rotors_yaml_path = rotors_path.string();
-  const std::string rp = rotors_path.string();
-  YAML::Node y;
-  try {
-    y = YAML::LoadFile(rp);
-  } catch (const YAML::BadFile&) {
-    return err(rp, "rotor constants file not found beside the URDF");
-  } catch (const YAML::Exception& e) {
-    return err(rp, std::string("malformed YAML: ") + e.what());
-  }
-  if (!y.IsMap()) return err(rp, "expected a mapping at the top level");
+  return Status::Ok();
+}
+
+Status apply_rotor_constants(const RotorConstants& rotors, VehicleModel* out) {
+  out->params.rotors.clear();
+  const std::string& rp = rotors.source;
+  out->rotors_yaml_path = rp;
+  out->params.linear_drag_Nspm = rotors.linear_drag_Nspm;
   RotorParams proto;
-  auto num = [&](const char* key, double* v, bool required) -> Status {
-    if (!y[key]) return required ? err(rp, std::string(key) + ": required key missing") : Status::Ok();
-    try {
-      *v = y[key].as<double>();
-    } catch (const YAML::Exception&) {
-      return err(rp, std::string(key) + ": expected a number");
-    }
-    if (!finite_positive(*v)) return err(rp, std::string(key) + ": must be a positive finite number");
-    return Status::Ok();
-  };
-  if (Status s = num("thrust_max_N", &proto.thrust_max_N, true); !s.ok()) return s;
-  if (Status s = num("time_constant_s", &proto.time_constant_s, true); !s.ok()) return s;
-  if (Status s = num("drag_torque_coeff_m", &proto.drag_torque_coeff_m, true); !s.ok()) return s;
-  if (y["linear_drag_Nspm"]) {
-    const auto& d = y["linear_drag_Nspm"];
-    if (!d.IsSequence() || d.size() != 3) return err(rp, "linear_drag_Nspm: expected a list of 3 numbers");
-    for (int i = 0; i < 3; ++i) {
-      double v = 0;
-      try {
-        v = d[i].as<double>();
-      } catch (const YAML::Exception&) {
-        return err(rp, "linear_drag_Nspm: expected numbers");
-      }
-      if (!(std::isfinite(v) && v >= 0.0)) return err(rp, "linear_drag_Nspm: must be finite and >= 0");
-      out->params.linear_drag_Nspm[i] = v;
-    }
+  proto.thrust_max_N = rotors.thrust_max_N;
+  proto.time_constant_s = rotors.time_constant_s;
+  proto.drag_torque_coeff_m = rotors.drag_torque_coeff_m;
+  if (!(finite_positive(proto.thrust_max_N) && finite_positive(proto.time_constant_s) &&
+        finite_positive(proto.drag_torque_coeff_m) && rotors.linear_drag_Nspm.allFinite() &&
+        rotors.linear_drag_Nspm.minCoeff() >= 0.0)) {
+    return err(rp, "rotor constants must be positive and finite (linear drag >= 0)");
   }
-  const auto& rotors = y["rotors"];
-  if (!rotors || !rotors.IsMap() || rotors.size() < 3) {
-    return err(rp, "rotors: expected a mapping of at least 3 rotor link names to ccw|cw");
-  }
-  for (const auto& kv : rotors) {
-    const std::string link = kv.first.as<std::string>();
-    const std::string dir_s = kv.second.IsScalar() ? kv.second.as<std::string>() : "";
-    if (dir_s != "ccw" && dir_s != "cw") return err(rp, "rotors." + link + ": expected ccw or cw");
-    if (model->links_.count(link) == 0) return err(rp, "rotors." + link + ": no such link in " + urdf_path);
+  if (rotors.spin_dir.size() < 3) return err(rp, "rotors: expected at least 3 rotor links");
+  for (const auto& [link, spin] : rotors.spin_dir) {
+    if (spin != 1 && spin != -1) return err(rp, "rotors." + link + ": expected ccw or cw");
+    if (out->link_poses_B.count(link) == 0) return err(rp, "rotors." + link + ": no such link in " + out->urdf_path);
     RotorParams r = proto;
-    r.p_B_m = X_BL(link).translation();
-    r.spin_dir = dir_s == "ccw" ? 1 : -1;
+    r.p_B_m = out->link_poses_B.at(link).translation();
+    r.spin_dir = spin;
     out->params.rotors.push_back(r);
   }
-  const double hover_fraction = mass * kGravity_mps2 / (proto.thrust_max_N * out->params.rotors.size());
+  const double hover_fraction = out->params.mass_kg * kGravity_mps2 / (proto.thrust_max_N * out->params.rotors.size());
   if (hover_fraction > 0.9) {
     return err(rp, "thrust_max_N: the rotors cannot lift the vehicle with a control margin (hover needs " +
                        std::to_string(static_cast<int>(hover_fraction * 100)) + "% of max thrust)");
   }
   return Status::Ok();
+}
+
+Status load_vehicle_model(const std::string& urdf_path, const RotorConstants& rotors, VehicleModel* out) {
+  if (Status s = load_urdf_model(urdf_path, out); !s.ok()) return s;
+  return apply_rotor_constants(rotors, out);
 }
 
 }  // namespace apfsim::sim

@@ -6,6 +6,7 @@
 #include "core/geometry.hpp"
 #include "core/types.hpp"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,14 +27,23 @@ struct VehicleModel {
   std::vector<VehicleCollision> collision; // body + rotor disks etc.
   TriangleMesh visual_mesh;                // in body frame (may be empty)
   std::string visual_mesh_path;
+  std::map<std::string, Eigen::Isometry3d> link_poses_B;  // every link's pose in B (fixed joints)
 };
 
 // Default model shipped in assets/kopterworx/ (path resolved at build time).
 std::string default_urdf_path();
 
-// Loads `urdf_path` and `<urdf dir>/rotors.yaml`. Rotor links are the child
-// links listed in rotors.yaml; the lidar is the link named "lidar". On error,
-// the message names the file and the element at fault.
-Status load_vehicle_model(const std::string& urdf_path, VehicleModel* out);
+// Loads `urdf_path` with the rotor constants that go with it (rotors.yaml
+// beside it, read by scenario::load_rotor_constants). The rotor links are
+// those rotors.spin_dir names; the lidar is the link named "lidar". On error,
+// the message names the file (the URDF, or rotors.source) and the element at
+// fault.
+Status load_vehicle_model(const std::string& urdf_path, const RotorConstants& rotors, VehicleModel* out);
+
+// The two halves of load_vehicle_model: the URDF alone (params.rotors left
+// empty), then the rotor constants applied to it (rotor links must exist, and
+// the rotors must hover the vehicle with a control margin).
+Status load_urdf_model(const std::string& urdf_path, VehicleModel* out);
+Status apply_rotor_constants(const RotorConstants& rotors, VehicleModel* out);
 
 }  // namespace apfsim::sim

@@ -37,7 +37,7 @@ struct Seen {
 Seen forces_before_wall(double x_face_m, double k_rr) {
   const scenario::Scenario s = wall_at(x_face_m);
   sim::VehicleModel vehicle;
-  EXPECT_TRUE(sim::load_vehicle_model(s.uav.urdf, &vehicle).ok());
+  EXPECT_TRUE(sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vehicle).ok());
   std::unique_ptr<app::Sensing> sensing;
   EXPECT_TRUE(app::Sensing::create(s, nullptr, &sensing).ok());
   const Vec3 p_com = s.uav.start_W_m;

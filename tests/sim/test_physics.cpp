@@ -1,5 +1,7 @@
 #include "sim/physics_world.hpp"
 
+#include "support/kopterworx_rotors.hpp"
+
 #include <gtest/gtest.h>
 
 using namespace apfsim;
@@ -7,7 +9,7 @@ using namespace apfsim;
 namespace {
 sim::VehicleModel kopterworx() {
   sim::VehicleModel m;
-  EXPECT_TRUE(sim::load_vehicle_model(sim::default_urdf_path(), &m).ok());
+  EXPECT_TRUE(sim::load_vehicle_model(sim::default_urdf_path(), test::kopterworx_rotors(), &m).ok());
   return m;
 }
 }  // namespace

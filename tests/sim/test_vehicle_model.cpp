@@ -2,6 +2,8 @@
 
 #include "support/scratch_dir.hpp"
 
+#include "support/kopterworx_rotors.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -11,7 +13,7 @@ using namespace apfsim;
 
 TEST(VehicleModel, KopterworxLoadsWithPaperDimensions) {
   sim::VehicleModel m;
-  ASSERT_TRUE(sim::load_vehicle_model(sim::default_urdf_path(), &m).ok());
+  ASSERT_TRUE(sim::load_vehicle_model(sim::default_urdf_path(), test::kopterworx_rotors(), &m).ok());
   EXPECT_EQ(m.name, "kopterworx");
   EXPECT_DOUBLE_EQ(m.params.mass_kg, 9.5);
   ASSERT_EQ(m.params.rotors.size(), 4u);
@@ -37,7 +39,7 @@ std::string write_tmp(const std::string& name, const std::string& text) {
 
 TEST(VehicleModel, MissingFileIsAClearError) {
   sim::VehicleModel m;
-  const Status s = sim::load_vehicle_model("/nonexistent/robot.urdf", &m);
+  const Status s = sim::load_vehicle_model("/nonexistent/robot.urdf", test::kopterworx_rotors(), &m);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message.find("/nonexistent/robot.urdf"), std::string::npos);
   EXPECT_NE(s.message.find("not found"), std::string::npos);
@@ -45,7 +47,7 @@ TEST(VehicleModel, MissingFileIsAClearError) {
 
 TEST(VehicleModel, NotAUrdf) {
   sim::VehicleModel m;
-  const Status s = sim::load_vehicle_model(write_tmp("x.urdf", "hello: world\n"), &m);
+  const Status s = sim::load_vehicle_model(write_tmp("x.urdf", "hello: world\n"), test::kopterworx_rotors(), &m);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message.find("not a URDF"), std::string::npos);
 }
@@ -57,7 +59,22 @@ TEST(VehicleModel, MovingJointIsRejected) {
     <collision><geometry><box size="1 1 1"/></geometry></collision></link>
     <link name="b"/><joint name="j" type="revolute"><parent link="a"/><child link="b"/>
     <limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>)";
-  const Status s = sim::load_vehicle_model(write_tmp("j.urdf", urdf), &m);
+  const Status s = sim::load_vehicle_model(write_tmp("j.urdf", urdf), test::kopterworx_rotors(), &m);
   EXPECT_FALSE(s.ok());
   EXPECT_NE(s.message.find("not fixed"), std::string::npos) << s.message;
+}
+
+TEST(VehicleModel, GivenRotorLinkTheUrdfLacksThenTheErrorNamesTheRotorsFileAndTheLink) {
+  sim::VehicleModel m;
+  RotorConstants rc = test::kopterworx_rotors();
+  rc.spin_dir[2].first = "rotor_7";
+  const Status s = sim::load_vehicle_model(sim::default_urdf_path(), rc, &m);
+  EXPECT_EQ(s.message, rc.source + ": rotors.rotor_7: no such link in " + sim::default_urdf_path());
+  // apply_rotor_constants alone replaces the rotors of an earlier application.
+  ASSERT_TRUE(sim::load_urdf_model(sim::default_urdf_path(), &m).ok());
+  EXPECT_TRUE(m.params.rotors.empty());
+  ASSERT_TRUE(sim::apply_rotor_constants(test::kopterworx_rotors(), &m).ok());
+  ASSERT_TRUE(sim::apply_rotor_constants(test::kopterworx_rotors(), &m).ok());
+  EXPECT_EQ(m.params.rotors.size(), 4u);
+  EXPECT_EQ(m.params.linear_drag_Nspm, Vec3(0.35, 0.35, 0.6));
 }
