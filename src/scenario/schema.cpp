@@ -1,5 +1,6 @@
 #include "scenario/schema.hpp"
 
+#include "scenario/rotors.hpp"
 #include "scenario/yaml_section.hpp"
 
 #include <cmath>
@@ -357,6 +358,13 @@ std::string schema_markdown() {
       << range_doc(k) << " | " << k.meaning << " |\n";
   }
   return o.str();
+}
+
+std::string schema_reference_markdown() {
+  return schema_markdown() +
+         "\n**Rotor constants:** `rotors.yaml` beside the `uav.urdf` file holds what URDF cannot express. It is "
+         "read with the same checks as a scenario file:\n\n" +
+         rotor_schema_markdown();
 }
 
 }  // namespace apfsim::scenario

@@ -55,4 +55,8 @@ std::vector<const KeySpec*> section_keys(const std::string& section);
 // The reference as a Markdown table: key, type, unit, default, range, meaning.
 std::string schema_markdown();
 
+// What `apfsim schema` prints (and README.md carries): the scenario table,
+// then the rotors.yaml table (scenario/rotors.hpp) under its own heading.
+std::string schema_reference_markdown();
+
 }  // namespace apfsim::scenario
