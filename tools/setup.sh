@@ -17,6 +17,8 @@ PACKAGES=(
   libpng-dev               # render: PNG output
   fonts-dejavu-core        # render: plot labels (cairo "DejaVu Sans")
   libyaml-cpp-dev          # scenario files
+  libcli11-dev             # app: the command line (CLI11, header-only)
+  libfmt-dev               # app: messages and output lines
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
   libgtest-dev libgmock-dev
   libbenchmark-dev

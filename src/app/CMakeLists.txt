@@ -1,11 +1,19 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp run_metrics.cpp sensing.cpp)
+  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp commands_batch.cpp
+  commands_flight.cpp commands_world.cpp files.cpp flight.cpp flight_io.cpp flight_stack.cpp report.cpp reproduce.cpp
+  run_metrics.cpp sensing.cpp)
 # `apfsim reproduce` finds the paper's scenario files here by default.
 target_compile_definitions(apfsim_app PRIVATE APFSIM_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 target_link_libraries(apfsim_app PUBLIC
   apfsim_scenario apfsim_planning apfsim_control apfsim_perception apfsim_lidar apfsim_sim apfsim_render)
+# The command line (cli.cpp, commands*.cpp) parses with CLI11 (header-only)
+# and formats with fmt; neither shows in the library's headers that other
+# targets include (app/commands.hpp is CLI11-free).
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+target_link_libraries(apfsim_app PRIVATE CLI11::CLI11 fmt::fmt)
 target_compile_options(apfsim_app PRIVATE ${APFSIM_WARNINGS})
 
 add_executable(apfsim main.cpp)

@@ -219,3 +219,257 @@ TEST(Cli, SchemaPrintsTheReadmeKeyTable) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   }
 }
+
+// ---------------------------------------------------------------- arguments (CLI11)
+
+namespace {
+
+// `apfsim ARGS` fails with exactly `message` as its one line on stderr.
+void expect_bad_argument(const std::string& args, const std::string& message) {
+  const auto r = run(args);
+  EXPECT_EQ(r.code, 2) << args;
+  EXPECT_EQ(r.err, message + "\n") << args;
+  EXPECT_EQ(r.out, "") << args;
+}
+
+const std::string kRunUsage = "(usage: apfsim run SCENARIO [--method M] [--out DIR] [--set KEY=VALUE]...)";
+
+// Every verb's options: "--NAME VALUE" as the help shows it, then its
+// default ("" for none; "[repeatable]" for --set).
+const std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> kVerbOptions = {
+    {"plan", {{"--out DIR", "runs/plan"}, {"--set KEY=VALUE", "[repeatable]"}}},
+    {"run",
+     {{"--method M", "modified"},
+      {"--out DIR", "runs/<name>-<method>"},
+      {"--set KEY=VALUE", "[repeatable]"},
+      {"--save-clouds", ""},
+      {"--no-render", ""},
+      {"--image-size WxH", "1600x1200"},
+      {"--camera EX,EY,EZ,TX,TY,TZ", "auto"},
+      {"--log-rate HZ", "the control rate"},
+      {"--inject-fault KIND@T", ""}}},
+    {"compare",
+     {{"--out DIR", "runs/<name>-compare"},
+      {"--set KEY=VALUE", "[repeatable]"},
+      {"--no-render", ""},
+      {"--image-size WxH", "1600x1200"},
+      {"--camera EX,EY,EZ,TX,TY,TZ", "auto"},
+      {"--log-rate HZ", "the control rate"}}},
+    {"scan", {{"--at X,Y,Z", ""}, {"--yaw RAD", "0"}, {"--out DIR", ""}, {"--set KEY=VALUE", "[repeatable]"}}},
+    {"render", {{"--image-size WxH", "1600x1200"}, {"--camera EX,EY,EZ,TX,TY,TZ", "auto"}}},
+    {"generate", {{"--seed S", "the scenario's seed"}, {"--out FILE.yaml", ""}, {"--set KEY=VALUE", "[repeatable]"}}},
+    {"batch",
+     {{"--out DIR", ""},
+      {"--methods M,...", "modified,conventional,khatib"},
+      {"--seeds LIST", "1-10"},
+      {"--jobs J", "all cores"},
+      {"--shard K/N", "1/1"},
+      {"--set KEY=VALUE", "[repeatable]"},
+      {"--render", ""},
+      {"--image-size WxH", "1600x1200"},
+      {"--log-rate HZ", "the control rate"},
+      {"--quiet", ""}}},
+    {"reproduce",
+     {{"--out DIR", ""},
+      {"--seeds LIST", "1-10"},
+      {"--command C", "the scenarios' apf.command"},
+      {"--jobs J", "all cores"},
+      {"--noise M", "0.01"},
+      {"--scenarios DIR", "the source tree's scenarios/"},
+      {"--set KEY=VALUE", "[repeatable]"},
+      {"--quiet", ""}}},
+    {"schema", {}},
+    {"merge", {{"--out DIR", ""}, {"--quiet", ""}}},
+};
+
+// The help text of one option: from its name to the next option.
+std::string option_entry(const std::string& help, const std::string& option) {
+  const size_t at = help.find("  " + option + " ");
+  if (at == std::string::npos) return "";
+  const size_t next = help.find("\n  -", at + 1);
+  return help.substr(at, next == std::string::npos ? std::string::npos : next - at);
+}
+
+}  // namespace
+
+TEST(Cli, GivenVerbHelpThenUsageAndEveryOptionWithValueNameDefaultAndMeaning) {
+  for (const auto& [verb, options] : kVerbOptions) {
+    const auto h = run(verb + " --help");
+    EXPECT_EQ(h.code, 0) << verb;
+    EXPECT_EQ(h.err, "") << verb;
+    EXPECT_EQ(h.out.rfind("usage: apfsim " + verb, 0), 0u) << h.out;
+    EXPECT_NE(h.out.find("--help"), std::string::npos) << verb;
+    EXPECT_EQ(run(verb + " -h").out, h.out) << verb;
+    for (const auto& [option, def] : options) {
+      const std::string entry = option_entry(h.out, option);
+      ASSERT_NE(entry, "") << verb << " " << option << " in\n" << h.out;
+      EXPECT_GT(entry.find_first_not_of(' ', 2 + option.size()), 2 + option.size()) << entry;  // a meaning
+      if (def == "[repeatable]") {
+        EXPECT_NE(entry.find("[repeatable]"), std::string::npos) << entry;
+      } else if (!def.empty()) {
+        EXPECT_NE(entry.find("(default: " + def + ")"), std::string::npos) << entry;
+      }
+    }
+  }
+  // The options' meanings, as they were.
+  const std::string r = run("run --help").out;
+  EXPECT_NE(option_entry(r, "--inject-fault KIND@T").find("(KIND = state | reference | attitude)"), std::string::npos);
+  EXPECT_NE(option_entry(run("scan --help").out, "--at X,Y,Z").find("sensor origin in the world, m (required)"),
+            std::string::npos);
+}
+
+TEST(Cli, GivenMainHelpThenEveryVerbWithItsSummary) {
+  const auto none = run("");
+  EXPECT_EQ(none.code, 2);
+  for (const char* a : {"--help", "-h", "help", "help run --bogus"}) {
+    const auto h = run(a);
+    EXPECT_EQ(h.code, 0) << a;
+    EXPECT_EQ(h.out, none.out) << a;
+  }
+  const std::vector<std::pair<std::string, std::string>> summaries = {
+      {"plan", "plan the time-optimal trajectory (TOPP-RA)"},
+      {"run", "fly the scenario in the loop"},
+      {"compare", "run modified and conventional APF"},
+      {"scan", "one LiDAR scan from a level sensor at a point"},
+      {"render", "redraw a run's images from its log.csv"},
+      {"generate", "write the scenario's concrete world"},
+      {"batch", "run scenarios x methods x seeds in parallel"},
+      {"reproduce", "check the paper's claims"},
+      {"schema", "print the scenario reference as Markdown"},
+      {"merge", "join batch directories (e.g. shards) into one"}};
+  for (const auto& [verb, summary] : summaries) {
+    const size_t at = none.out.find("\n  " + verb + " ");
+    ASSERT_NE(at, std::string::npos) << verb << " in\n" << none.out;
+    EXPECT_NE(none.out.substr(at, none.out.find('\n', at + 1) - at).find(summary), std::string::npos) << verb;
+  }
+  const auto v = run("--version");
+  EXPECT_EQ(v.out.rfind("apfsim ", 0), 0u);
+  EXPECT_EQ(std::count(v.out.begin(), v.out.end(), '\n'), 1);
+  EXPECT_EQ(v.out.find(' ', 7), std::string::npos) << v.out;  // `apfsim <version>` and nothing else
+}
+
+TEST(Cli, GivenJobsOutOfRangeThenOneLineAndExitTwo) {
+  const std::string sc = test::source_path("tests/app/scenarios/free_3d.yaml"), out = fresh_dir("jobs");
+  for (const char* j : {"0", "4097", "-1", "x", "1-1", "2,3", "+4", "", "99999999999999999999"}) {
+    expect_bad_argument("batch " + sc + " --jobs '" + j + "' --out " + out,
+                        "apfsim batch: --jobs " + std::string(j) + ": expected a whole number from 1 to 4096");
+  }
+  expect_bad_argument("reproduce --jobs 4097 --out " + out,
+                      "apfsim reproduce: --jobs 4097: expected a whole number from 1 to 4096");
+  // 1 and 4096 are jobs: the error is the next thing wrong.
+  for (const char* j : {"1", "4096", "0004"}) {
+    expect_bad_argument("batch " + sc + " --jobs " + j + " --seeds 2-1 --out " + out,
+                        "apfsim batch: --seeds 2-1: range end 1 is before its start 2");
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GivenOptionMistakesThenTheOneLineMessagesAndNoOutput) {
+  const std::string sc = test::source_path("scenarios/s1_wall.yaml"), out = fresh_dir("mistakes");
+  expect_bad_argument("run " + sc + " --foo --out " + out, "apfsim run: unknown option --foo (see apfsim run --help)");
+  expect_bad_argument("run " + sc + " --foo=3", "apfsim run: unknown option --foo (see apfsim run --help)");
+  expect_bad_argument("run --foo", "apfsim run: unknown option --foo (see apfsim run --help)");
+  expect_bad_argument("run " + sc + " --foo --help", "apfsim run: unknown option --foo (see apfsim run --help)");
+  expect_bad_argument("run " + sc + " --help=1", "apfsim run: unknown option --help (see apfsim run --help)");
+  expect_bad_argument("run " + sc + " --out", "apfsim run: option --out needs a value DIR");
+  expect_bad_argument("run " + sc + " --out " + out + " --log-rate", "apfsim run: option --log-rate needs a value HZ");
+  expect_bad_argument("run " + sc + " --out= " + out, "apfsim run: option --out needs a value DIR");
+  expect_bad_argument("batch " + sc + " --out " + out + " --seeds", "apfsim batch: option --seeds needs a value LIST");
+  expect_bad_argument("run " + sc + " --out " + out + " --out " + out, "apfsim run: option --out given twice");
+  expect_bad_argument("run " + sc + " --method modified --method=khatib", "apfsim run: option --method given twice");
+  expect_bad_argument("run", "apfsim run: missing argument " + kRunUsage);
+  expect_bad_argument("run " + sc + " x --out " + out, "apfsim run: unexpected argument 'x' " + kRunUsage);
+  expect_bad_argument("schema x", "apfsim schema: unexpected argument 'x' (usage: apfsim schema )");
+  expect_bad_argument("reproduce x --out " + out,
+                      "apfsim reproduce: unexpected argument 'x' (usage: apfsim reproduce --out DIR [--seeds LIST] "
+                      "[--command C] [--jobs J])");
+  for (const char* flag : {"--no-render=1", "--no-render=true", "--no-render=", "--save-clouds=yes"}) {
+    const std::string name = std::string(flag).substr(0, std::string(flag).find('='));
+    expect_bad_argument("run " + sc + " " + flag + " --out " + out, "apfsim run: option " + name + " takes no value");
+  }
+  expect_bad_argument("batch " + sc + " --quiet=no --out " + out, "apfsim batch: option --quiet takes no value");
+  expect_bad_argument("scan " + sc + " --out " + out, "apfsim scan: --at X,Y,Z is required");
+  expect_bad_argument("scan " + sc + " --at 1,2,3", "apfsim scan: --out DIR is required");
+  expect_bad_argument("generate " + sc, "apfsim generate: --out FILE.yaml is required");
+  expect_bad_argument("merge " + out, "apfsim merge: --out DIR is required");
+  expect_bad_argument("frobnicate", "apfsim: unknown verb 'frobnicate' (see apfsim --help)");
+  expect_bad_argument("--bogus run " + sc, "apfsim: unknown verb '--bogus' (see apfsim --help)");
+  expect_bad_argument("x run --help", "apfsim: unknown verb 'x' (see apfsim --help)");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GivenStructuredValuesThenTheirOneLineMessages) {
+  const std::string sc = test::source_path("scenarios/s1_wall.yaml"), out = fresh_dir("values");
+  const std::string run_sc = "run " + sc + " --out " + out;
+  expect_bad_argument(run_sc + " --image-size 10x10",
+                      "apfsim: --image-size 10x10: expected WxH with 64 <= W, H <= 8192 (e.g. 1600x1200)");
+  expect_bad_argument(run_sc + " --image-size=100x",
+                      "apfsim: --image-size 100x: expected WxH with 64 <= W, H <= 8192 (e.g. 1600x1200)");
+  expect_bad_argument(run_sc + " --camera 1,2,3", "apfsim: --camera 1,2,3: expected EX,EY,EZ,TX,TY,TZ (six numbers, m)");
+  expect_bad_argument(run_sc + " --camera 1,2,3,1,2,3", "apfsim: --camera 1,2,3,1,2,3: eye and target coincide");
+  expect_bad_argument(run_sc + " --camera 1,2,3,4,5,inf", "apfsim: --camera 1,2,3,4,5,inf: numbers must be finite");
+  expect_bad_argument(run_sc + " --set apf.k_rr", "apfsim: --set apf.k_rr: expected key=value (e.g. apf.k_rr=0)");
+  expect_bad_argument(run_sc + " --method=sideways", "apfsim run: --method sideways: expected modified, conventional or khatib");
+  expect_bad_argument(run_sc + " --inject-fault state",
+                      "apfsim run: --inject-fault 'state': missing @SECONDS (KIND@SECONDS, e.g. state@2.5)");
+  expect_bad_argument("scan " + sc + " --at 5,0 --out " + out,
+                      "apfsim scan: --at 5,0: expected X,Y,Z (three finite numbers, m)");
+  expect_bad_argument("scan " + sc + " --at 5,0,2 --yaw inf --out " + out,
+                      "apfsim scan: --yaw inf: expected a finite number (rad)");
+  expect_bad_argument("generate " + sc + " --seed 1-3 --out " + out + "/g.yaml",
+                      "apfsim generate: --seed 1-3: expected one whole number from 0 to 2^53");
+  expect_bad_argument("batch " + sc + " --shard 4/3 --out " + out,
+                      "apfsim batch: --shard 4/3: K must be from 1 to N = 3 (shards are 1-based)");
+  expect_bad_argument("batch " + sc + " --methods modified,fancy --out " + out,
+                      "apfsim batch: --methods modified,fancy: unknown method 'fancy' (expected modified, conventional "
+                      "or khatib)");
+  expect_bad_argument("reproduce --out " + out + " --noise -1", "apfsim reproduce: --noise -1: expected a number of metres >= 0");
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GivenLogRateThenOneNumberParseAndEachVerbsCheck) {
+  const std::string sc = test::source_path("scenarios/s1_wall.yaml"), out = fresh_dir("log_rate");
+  const std::string control = ": must be the control rate (100 Hz) divided by a whole number, e.g. 100, 10 or 1";
+  expect_bad_argument("run " + sc + " --log-rate x --out " + out, "apfsim run: --log-rate x: expected a number of Hz");
+  expect_bad_argument("compare " + sc + " --log-rate ten --out " + out,
+                      "apfsim compare: --log-rate ten: expected a number of Hz");
+  expect_bad_argument("run " + sc + " --log-rate nan --out " + out, "apfsim run: --log-rate nan" + control);
+  expect_bad_argument("run " + sc + " --log-rate=-10 --out " + out, "apfsim run: --log-rate -10" + control);
+  for (const char* bad : {"x", "nan", "inf", "0", "-10"}) {
+    expect_bad_argument("batch " + sc + " --log-rate " + bad + " --out " + out,
+                        "apfsim batch: --log-rate " + std::string(bad) + ": expected a positive number of Hz");
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, GivenNegativeNumbersAsOptionValuesThenTheyAreTheValues) {
+  const std::string sc = test::source_path("scenarios/s1_wall.yaml"), dir = fresh_dir("negative");
+  const auto r = run("scan " + sc + " --at -3,0,2 --yaw -1.5 --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("scan of s1_wall at [-3.00, 0.00, 2.00]: 28800 rays"), std::string::npos) << r.out;
+  const auto a = run("scan " + sc + " --at=-3,0,2 --yaw=-1.5 --out=" + dir);
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_EQ(a.out, r.out);
+  // --set passes a negative number on to the scenario, which checks it.
+  expect_bad_argument("run " + sc + " --set apf.k_rt=-5 --no-render --out " + fresh_dir("negative_run"),
+                      sc + ": apf.k_rt: must be >= 0, got -5");
+}
+
+TEST(Cli, GivenCli11OnlySyntaxThenWhatTheOldParserSaid) {
+  const std::string sc = test::source_path("scenarios/s1_wall.yaml"), out = fresh_dir("syntax");
+  // No case or underscore folding, no prefixes, no config file, no /opt.
+  for (const char* o : {"--OUT", "--Out", "--ou", "--o", "--config", "--image_size"}) {
+    expect_bad_argument("run " + sc + " " + o + " " + out,
+                        "apfsim run: unknown option " + std::string(o) + " (see apfsim run --help)");
+  }
+  expect_bad_argument("run " + sc + " /out " + out, "apfsim run: unexpected argument '/out' " + kRunUsage);
+  expect_bad_argument("run " + sc + " -o " + out, "apfsim run: unexpected argument '-o' " + kRunUsage);
+  // CLI11's separators are arguments like any other.
+  expect_bad_argument("run " + sc + " --", "apfsim run: unexpected argument '--' " + kRunUsage);
+  expect_bad_argument("run " + sc + " -- --out " + out, "apfsim run: unexpected argument '--' " + kRunUsage);
+  expect_bad_argument("run " + sc + " ++", "apfsim run: unexpected argument '++' " + kRunUsage);
+  expect_bad_argument("run " + sc + " ++ --out " + out, "apfsim run: unexpected argument '++' " + kRunUsage);
+  expect_bad_argument("schema --", "apfsim schema: unexpected argument '--' (usage: apfsim schema )");
+  expect_bad_argument("schema ++", "apfsim schema: unexpected argument '++' (usage: apfsim schema )");
+  EXPECT_FALSE(fs::exists(out));
+}
