@@ -18,7 +18,8 @@ PACKAGES=(
   fonts-dejavu-core        # render: plot labels (cairo "DejaVu Sans")
   libyaml-cpp-dev          # scenario files
   nlohmann-json3-dev       # app: summary.json and the other JSON documents
-  libfmt-dev               # app: number and message formatting
+  libcli11-dev             # app: the command line (CLI11, header-only)
+  libfmt-dev               # app: numbers, messages and output lines
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
   libgtest-dev libgmock-dev
   libbenchmark-dev
