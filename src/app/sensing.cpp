@@ -7,18 +7,6 @@
 
 namespace apfsim::app {
 
-sim::LidarConfig lidar_config(const scenario::SensorSpec& s) {
-  sim::LidarConfig c;
-  c.range_max_m = s.range_max_m;
-  c.fov_h_deg = s.fov_h_deg;
-  c.fov_v_deg = s.fov_v_deg;
-  c.channels = s.channels;
-  c.azimuth_step_deg = s.azimuth_step_deg;
-  c.rate_hz = s.rate_hz;
-  c.noise_std_m = s.noise_std_m;
-  return c;
-}
-
 perception::ClusteringConfig clustering_config(const scenario::Scenario& s) {
   perception::ClusteringConfig c;
   c.ground_removal = s.ground;
@@ -43,7 +31,7 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
     } else {
       caster = std::make_shared<sim::EmbreeRayCaster>(s.world());
     }
-    sensing->lidar_ = std::make_unique<sim::Lidar>(lidar_config(s.sensor), caster);
+    sensing->lidar_ = std::make_unique<sim::Lidar>(static_cast<const sim::LidarConfig&>(s.sensor), caster);
   } catch (const std::exception& e) {
     return Status::Error(Status::Code::kInvalidInput, std::string("sensor: ") + e.what());
   }

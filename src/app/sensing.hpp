@@ -14,7 +14,6 @@
 
 namespace apfsim::app {
 
-sim::LidarConfig lidar_config(const scenario::SensorSpec& s);
 perception::ClusteringConfig clustering_config(const scenario::Scenario& s);
 
 class Sensing {

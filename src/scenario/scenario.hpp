@@ -8,6 +8,7 @@
 #include "perception/clustering.hpp"
 #include "planning/apf/apf_forces.hpp"
 #include "planning/apf/supervisor.hpp"
+#include "sim/lidar/scan_pattern.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -53,14 +54,10 @@ struct ObstacleSpec {
   Vec3 rpy_rad = Vec3::Zero();
 };
 
-struct SensorSpec {
-  double range_max_m = 100.0;
-  double fov_h_deg = 360.0;
-  double fov_v_deg = 30.0;
-  int channels = 16;
-  double azimuth_step_deg = 0.2;
-  double rate_hz = 10.0;
-  double noise_std_m = 0.0;
+// The sensor section: the LiDAR's own config (sim::LidarConfig: range, FOV,
+// channels, azimuth step, rate and noise, with their defaults, the VLP-16's)
+// and the scenario's switch.
+struct SensorSpec : sim::LidarConfig {
   bool enabled = true;       // sensor.enabled: false flies blind (no scans)
 };
 
