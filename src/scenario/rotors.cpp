@@ -5,7 +5,6 @@
 #include "scenario/yaml_section.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -43,12 +42,10 @@ const std::vector<RotorKey>& rotor_keys() {
 }
 
 void read(const std::string& path, RotorConstants* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ReadError(path + ": (file): rotor constants file not found beside the URDF");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.size() > limits::kMaxFileBytes) throw ReadError(path + ": (file): larger than 2 MiB; not a rotor constants file");
+  const std::string text = detail::read_yaml_file(path, "rotor constants file not found beside the URDF");
+  if (text.size() > limits::kMaxFileBytes) {
+    throw ReadError(path + ": (file): " + detail::too_large_problem("a rotor constants file"));
+  }
   const YAML::Node root =
       detail::parse_checked(text, path, "", path + ": (file)", "not valid YAML", "a rotor constants file");
   if (!root || root.IsNull()) throw ReadError(path + ": (file): empty, expected a mapping of rotor constants");

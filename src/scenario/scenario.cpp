@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -171,24 +170,7 @@ void apply_override(const std::string& file, YAML::Node root, const Override& ov
   parent[parts.back()] = value;
 }
 
-const std::string kTooLarge = "larger than " + std::to_string(limits::kMaxFileBytes >> 20) + " MiB, not a scenario";
-
-std::string read_scenario_file(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw LoadError(path + ": (file): not found");
-  if (fs::is_directory(path, ec)) throw LoadError(path + ": (file): is a directory, expected a YAML file");
-  if (!fs::is_regular_file(path, ec)) throw LoadError(path + ": (file): not a regular file, expected a YAML file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw LoadError(path + ": (file): cannot be read");
-  // Never read more than the limit plus one byte, whatever the file claims.
-  const std::uintmax_t size = fs::file_size(path, ec);
-  std::string text(ec ? limits::kMaxFileBytes + 1 : std::min<std::uintmax_t>(size + 1, limits::kMaxFileBytes + 1), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw LoadError(path + ": (file): cannot be read");
-  text.resize(static_cast<size_t>(in.gcount()));
-  if (text.size() > limits::kMaxFileBytes) throw LoadError(path + ": (file): " + kTooLarge);
-  return text;
-}
+const std::string kTooLarge = detail::too_large_problem("a scenario");
 
 // Start and waypoints against the obstacles: exact distances (sim/clearance)
 // with a bounding-box shortcut for meshes and a cap on the work.
@@ -565,7 +547,7 @@ Status guarded(const std::string& path, F&& load) {
 Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out) {
   return guarded(path, [&] {
     *out = Scenario{};
-    load_impl(read_scenario_file(path), path, overrides, out);
+    load_impl(detail::read_yaml_file(path, "not found"), path, overrides, out);
   });
 }
 

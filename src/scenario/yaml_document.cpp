@@ -9,6 +9,8 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <unordered_map>
 #include <vector>
@@ -249,6 +251,27 @@ class PreCheck final : public YAML::EventHandler {
 };
 
 }  // namespace
+
+std::string too_large_problem(const std::string& what) {
+  return "larger than " + std::to_string(limits::kMaxFileBytes >> 20) + " MiB, not " + what;
+}
+
+std::string read_yaml_file(const std::string& path, const std::string& not_found) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw ReadError(path + ": (file): " + not_found);
+  if (fs::is_directory(path, ec)) throw ReadError(path + ": (file): is a directory, expected a YAML file");
+  if (!fs::is_regular_file(path, ec)) throw ReadError(path + ": (file): not a regular file, expected a YAML file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ReadError(path + ": (file): cannot be read");
+  // Never read more than the limit plus one byte, whatever the file claims.
+  const std::uintmax_t size = fs::file_size(path, ec);
+  std::string text(ec ? limits::kMaxFileBytes + 1 : std::min<std::uintmax_t>(size + 1, limits::kMaxFileBytes + 1), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ReadError(path + ": (file): cannot be read");
+  text.resize(static_cast<size_t>(in.gcount()));
+  return text;
+}
 
 YAML::Node parse_checked(const std::string& text, const std::string& file, const std::string& base,
                          const std::string& where, const std::string& not_valid, const std::string& what) {

@@ -91,6 +91,17 @@ TEST(Rotors, GivenNoFileThenNotFoundBesideTheUrdf) {
   EXPECT_EQ(st.message, "/nonexistent/rotors.yaml: (file): rotor constants file not found beside the URDF");
 }
 
+// Regression: rotors.yaml was read with a plain ifstream, without the checks
+// scenario files get (a FIFO there would hang the loader, a directory read as
+// an empty file). It now goes through the same read_yaml_file.
+TEST(Rotors, GivenRotorsYamlIsADirectoryThenSaidSoInOneLine) {
+  const std::filesystem::path dir = test::scratch_root() / "rotors_dir" / "rotors.yaml";
+  std::filesystem::create_directories(dir);
+  RotorConstants rc;
+  const Status st = scenario::load_rotor_constants(dir.string(), &rc);
+  EXPECT_EQ(st.message, dir.string() + ": (file): is a directory, expected a YAML file");
+}
+
 TEST(Rotors, GivenScenarioWhenRotorsYamlIsBadThenTheScenarioErrorNamesBothFiles) {
   const std::string urdf = test::write_scratch("rotors_scenario", "quad.urdf", kUrdf);
   const std::string rotors = test::write_scratch("rotors_scenario", "rotors.yaml", std::string(kGood) + "colour: red\n");
