@@ -42,8 +42,6 @@ std::vector<BatchJob> batch_jobs(const std::vector<std::string>& scenario_paths,
                                  const std::vector<std::uint64_t>& seeds);
 std::vector<BatchJob> shard_slice(const std::vector<BatchJob>& all, int k, int n);
 
-// One row of results.csv: identity plus every summary.json field, as the
-// JSON text wrote it (numbers verbatim, strings unescaped, null as "").
 // One finished run of a batch: where it is and its summary.json.
 struct BatchRow {
   std::string run_dir;  // relative to the batch directory

@@ -1,32 +1,20 @@
 // Batch results: reading a run's summary.json into a row, results.csv, the Markdown report with its statistics, and report.png.
 #include "app/batch.hpp"
-#include "app/batch_internal.hpp"
 
 #include "app/files.hpp"
 #include "app/report.hpp"
 #include "app/summary_json.hpp"
 #include "render/bar_plot.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <limits>
-#include <mutex>
 #include <set>
-#include <sstream>
-#include <thread>
 
 namespace apfsim::app {
 
 namespace fs = std::filesystem;
-using batch_detail::parse_u64;
 
 namespace {
 
@@ -85,9 +73,11 @@ CellStats cell_stats(const std::vector<const BatchRow*>& rows) {
     const RunStatus st = r->summary.status;
     if (st == RunStatus::kReachedGoal) {
       ++c.success;
-      if (auto t = r->number("time_to_goal_s")) c.time_to_goal.push_back(*t);
-      const auto len = r->number("path_length_m"), plan = r->number("planned_length_m");
-      if (len && plan && *plan > 0) c.path_ratio.push_back(*len / *plan);
+      const RunSummary& m = r->summary;
+      if (m.time_to_goal_s && std::isfinite(*m.time_to_goal_s)) c.time_to_goal.push_back(*m.time_to_goal_s);
+      if (std::isfinite(m.path_length_m) && std::isfinite(m.planned_length_m) && m.planned_length_m > 0) {
+        c.path_ratio.push_back(m.path_length_m / m.planned_length_m);
+      }
     } else if (st == RunStatus::kCollision) {
       ++c.collision;
     } else if (st == RunStatus::kTimeout) {
@@ -95,9 +85,24 @@ CellStats cell_stats(const std::vector<const BatchRow*>& rows) {
     } else {
       ++c.other;
     }
-    if (auto m = r->number("min_clearance_m")) c.clearance.push_back(*m);
+    const std::optional<double>& clear = r->summary.min_clearance_m;
+    if (clear && std::isfinite(*clear)) c.clearance.push_back(*clear);
   }
   return c;
+}
+
+// The scenarios (first-seen order) and the methods (modified, conventional,
+// khatib order) of the rows.
+void scenarios_and_methods(const std::vector<BatchRow>& rows, std::vector<std::string>* scenarios,
+                           std::vector<Method>* methods) {
+  for (const auto& row : rows) {
+    const RunSummary& r = row.summary;
+    if (std::find(scenarios->begin(), scenarios->end(), r.scenario) == scenarios->end()) {
+      scenarios->push_back(r.scenario);
+    }
+    if (std::find(methods->begin(), methods->end(), r.method) == methods->end()) methods->push_back(r.method);
+  }
+  std::stable_sort(methods->begin(), methods->end(), [](Method a, Method b) { return method_rank(a) < method_rank(b); });
 }
 
 std::string table_header() {
@@ -119,7 +124,6 @@ std::string table_row(const std::string& method, const CellStats& c) {
   return r;
 }
 
-
 }  // namespace
 
 std::optional<double> BatchRow::number(const std::string& key) const { return summary_number(summary, key); }
@@ -127,9 +131,10 @@ std::optional<double> BatchRow::number(const std::string& key) const { return su
 bool read_run_row(const std::string& batch_dir, const std::string& run_dir, BatchRow* out, std::string* error) {
   const std::string path = batch_dir + "/" + run_dir + "/summary.json";
   Json j;
-  if (!read_json_file(path, &j, error)) {
-    if (error->find(": not valid JSON") != std::string::npos) *error = path + ": not a summary (malformed JSON)";
-    return false;
+  switch (read_json_file(path, &j)) {
+    case JsonRead::kOk: break;
+    case JsonRead::kNotFound: *error = path + ": not found"; return false;
+    case JsonRead::kNotJson: *error = path + ": not a summary (malformed JSON)"; return false;
   }
   BatchRow r;
   r.run_dir = run_dir;
@@ -187,14 +192,9 @@ std::string report_markdown(const std::vector<BatchRow>& rows_in) {
   sort_rows(&rows);
   std::vector<std::string> scenarios;
   std::vector<Method> methods;
+  scenarios_and_methods(rows, &scenarios, &methods);
   std::vector<std::uint64_t> seeds;
-  for (const auto& row : rows) {
-    const RunSummary& r = row.summary;
-    if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
-    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
-    seeds.push_back(r.seed);
-  }
-  std::stable_sort(methods.begin(), methods.end(), [](Method a, Method b) { return method_rank(a) < method_rank(b); });
+  for (const auto& row : rows) seeds.push_back(row.summary.seed);
   std::string md = "# Batch report\n\n";
   md += std::to_string(rows.size()) + " runs: " + std::to_string(scenarios.size()) + " scenario" +
         (scenarios.size() == 1 ? "" : "s") + " x " + std::to_string(methods.size()) + " method" +
@@ -232,12 +232,7 @@ bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& ro
   spec.y_max = 1.1;
   std::vector<std::string> scenarios;
   std::vector<Method> methods;
-  for (const auto& row : rows) {
-    const RunSummary& r = row.summary;
-    if (std::find(scenarios.begin(), scenarios.end(), r.scenario) == scenarios.end()) scenarios.push_back(r.scenario);
-    if (std::find(methods.begin(), methods.end(), r.method) == methods.end()) methods.push_back(r.method);
-  }
-  std::stable_sort(methods.begin(), methods.end(), [](Method a, Method b) { return method_rank(a) < method_rank(b); });
+  scenarios_and_methods(rows, &scenarios, &methods);
   for (Method m : methods) spec.series.push_back(method_name(m));
   for (const auto& s : scenarios) {
     render::BarGroup g;

@@ -70,20 +70,13 @@ std::string dump_json(const Json& j) {
   return out + "\n";
 }
 
-bool read_json_file(const std::string& path, Json* out, std::string* error) {
+JsonRead read_json_file(const std::string& path, Json* out) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": not found";
-    return false;
-  }
+  if (!in) return JsonRead::kNotFound;
   std::stringstream ss;
   ss << in.rdbuf();
   *out = Json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
-  if (out->is_discarded()) {
-    *error = path + ": not valid JSON";
-    return false;
-  }
-  return true;
+  return out->is_discarded() ? JsonRead::kNotJson : JsonRead::kOk;
 }
 
 }  // namespace apfsim::app

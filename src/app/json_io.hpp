@@ -31,8 +31,8 @@ std::string dump_json(const Json& j);
 // A scalar (number, string, boolean, null) as dump_json writes it.
 std::string json_scalar_text(const Json& v);
 
-// Parses a whole file. False with *error = "<path>: <problem>" (one line) when
-// it cannot be read or is not JSON.
-bool read_json_file(const std::string& path, Json* out, std::string* error);
+// Parses a whole file.
+enum class JsonRead { kOk, kNotFound, kNotJson };
+JsonRead read_json_file(const std::string& path, Json* out);
 
 }  // namespace apfsim::app

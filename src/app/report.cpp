@@ -1,6 +1,5 @@
 #include "app/report.hpp"
 
-#include "app/json_io.hpp"
 #include "app/summary_json.hpp"
 
 #include "app/files.hpp"
@@ -95,17 +94,23 @@ bool read_series(const std::string& path, RunSeries* out, std::string* error) {
   return true;
 }
 
-// A string field of a summary.json ("?" if it cannot be read or is absent).
-std::string read_summary_field(const std::string& summary_path, const std::string& key) {
+// The method and status of a run's summary.json, read once ("?" for what
+// cannot be read or is absent).
+struct RunLabel {
+  std::string method = "?", status = "?";
+};
+RunLabel read_run_label(const std::string& summary_path) {
+  RunLabel r;
   Json j;
-  std::string err;
-  if (!read_json_file(summary_path, &j, &err) || !j.is_object()) return "?";
-  const auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : "?";
+  if (read_json_file(summary_path, &j) != JsonRead::kOk || !j.is_object()) return r;
+  auto field = [&](const char* key, std::string* out) {
+    const auto it = j.find(key);
+    if (it != j.end() && it->is_string()) *out = it->get<std::string>();
+  };
+  field("method", &r.method);
+  field("status", &r.status);
+  return r;
 }
-
-std::string read_status(const std::string& summary_path) { return read_summary_field(summary_path, "status"); }
-std::string read_method(const std::string& summary_path) { return read_summary_field(summary_path, "method"); }
 
 std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
   std::vector<Vec2> r;
@@ -275,7 +280,7 @@ bool write_compare_image(const std::string& dir, const scenario::Scenario& s, co
     RunSeries series;
     if (!read_series(dir + "/" + m + "/log.csv", &series, error)) return false;
     render::XyPath path;
-    path.label = std::string(m) + " (" + read_status(dir + "/" + m + "/summary.json") + ")";
+    path.label = std::string(m) + " (" + read_run_label(dir + "/" + m + "/summary.json").status + ")";
     path.points = xy_of(series.p_W_m);
     path.active = series.active;
     cp.paths.push_back(path);
@@ -311,9 +316,8 @@ int rerender_run(const std::string& dir, const RenderOptions& render, std::strin
     }
     RunSeries series;
     if (!read_series(run + "/log.csv", &series, error)) return 2;
-    const std::string summary = run + "/summary.json";
-    if (!draw_run_images(run, s, read_method(summary), read_status(summary), series, planned_points(s), {}, render,
-                         error)) {
+    const RunLabel label = read_run_label(run + "/summary.json");
+    if (!draw_run_images(run, s, label.method, label.status, series, planned_points(s), {}, render, error)) {
       return 1;
     }
     std::printf("rendered %s: scene.png, xy.png, forces.png\n", run.c_str());

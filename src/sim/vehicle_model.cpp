@@ -197,7 +197,6 @@ Status load_urdf_model(const std::string& urdf_path, VehicleModel* out) {
 Status apply_rotor_constants(const RotorConstants& rotors, VehicleModel* out) {
   out->params.rotors.clear();
   const std::string& rp = rotors.source;
-  out->rotors_yaml_path = rp;
   out->params.linear_drag_Nspm = rotors.linear_drag_Nspm;
   RotorParams proto;
   proto.thrust_max_N = rotors.thrust_max_N;

@@ -21,7 +21,6 @@ struct VehicleCollision {
 
 struct VehicleModel {
   std::string urdf_path;
-  std::string rotors_yaml_path;
   std::string name;
   VehicleParams params;                    // mass, inertia, rotors, lidar mount, drag
   std::vector<VehicleCollision> collision; // body + rotor disks etc.
