@@ -5,16 +5,8 @@
 namespace apfsim::app {
 
 Status FlightStack::configure(const scenario::Scenario& s, const VehicleParams& vehicle) {
-  control::MpcConfig mc;
-  mc.horizon = s.mpc.horizon;
-  mc.dt_first_s = s.mpc.dt_first_s;
-  mc.dt_rest_s = s.mpc.dt_rest_s;
-  mc.q_position = Vec3::Constant(s.mpc.q_position);
-  mc.q_velocity = Vec3::Constant(s.mpc.q_velocity);
-  mc.p_snap = Vec3::Constant(s.mpc.r_snap);
+  control::MpcConfig mc = s.mpc;
   mc.set_limits(s.uav.limits);
-  mc.j_max_mps3 = s.mpc.j_max_mps3;
-  mc.s_max_mps4 = s.mpc.s_max_mps4;
   if (Status st = mpc_.configure(mc); !st.ok()) return Status::Error(st.code, "mpc: " + st.message);
   yaw_follow_ = s.uav.yaw_mode == scenario::YawMode::kFollow;
   if (yaw_follow_) {

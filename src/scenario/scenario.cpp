@@ -266,7 +266,15 @@ Status load_vehicle_quietly(UavSpec* uav, sim::VehicleModel* vehicle) {
 // Reads the plain keys of one section (scenario/schema.hpp) in table order.
 void read_keys(Section& sec, const std::string& section, Scenario* out) {
   using Kind = KeySpec::Kind;
-  for (const KeySpec* k : section_keys(section)) {
+  for (const KeySpec* key : section_keys(section)) {
+    KeySpec renamed;  // a key given by its older name is read under that name
+    const KeySpec* k = key;
+    if (!key->alias.empty() && sec.has(key->alias)) {
+      if (sec.has(key->key)) sec.fail(sec.key(key->alias), "give " + key->key + " or its older name, not both");
+      renamed = *key;
+      renamed.key = key->alias;
+      k = &renamed;
+    }
     switch (k->kind) {
       case Kind::kNumber:
         k->set(*out, sec.number(k->key, std::get<double>(k->get(*out)), k->lo, k->hi, k->lo_open, k->required));
@@ -291,6 +299,9 @@ void read_keys(Section& sec, const std::string& section, Scenario* out) {
         break;
       case Kind::kVec3:
         k->set(*out, sec.vec3(k->key, std::get<Vec3>(k->get(*out)), k->lo, k->hi, k->lo_open, k->required));
+        break;
+      case Kind::kAxes:
+        k->set(*out, sec.axes(k->key, std::get<Vec3>(k->get(*out)), k->lo, k->hi, k->lo_open));
         break;
       case Kind::kCustom:
         break;  // read by the section's own code
@@ -577,7 +588,11 @@ void emit_keys(YAML::Emitter& e, const Scenario& s, const std::string& section) 
     const KeySpec::Value v = k->resolved ? k->resolved(s) : k->get(s);
     if (const auto* o = std::get_if<std::optional<double>>(&v); o != nullptr && !*o) continue;
     e << YAML::Key << k->key << YAML::Value;
-    emit_value(e, v);
+    if (const Vec3* p = std::get_if<Vec3>(&v); p != nullptr && k->kind == KeySpec::Kind::kAxes && axes_equal(*p)) {
+      e << p->x();  // one number for all three axes, as it is usually written
+    } else {
+      emit_value(e, v);
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/geometry.hpp"
+#include "control/mpc/mpc_tracker.hpp"
 #include "core/types.hpp"
 #include "perception/clustering.hpp"
 #include "planning/apf/apf_forces.hpp"
@@ -101,16 +102,6 @@ struct SimSpec {
   RayCasterKind raycaster = RayCasterKind::kEmbree;
 };
 
-struct MpcSpec {
-  int horizon = 40;
-  double dt_first_s = 0.01;
-  double dt_rest_s = 0.2;
-  double q_position = 1.0;
-  double q_velocity = 0.0;
-  double r_snap = 1e-4;
-  Vec3 j_max_mps3 = Vec3::Constant(10.0);
-  Vec3 s_max_mps4 = Vec3::Constant(40.0);
-};
 
 struct Scenario {
   std::string path;          // the file as given
@@ -127,7 +118,10 @@ struct Scenario {
   ApfSpec apf;
   PerceptionSpec perception;
   SimSpec sim;
-  MpcSpec mpc;
+  // The MPC tracker's own config (control/mpc/mpc_tracker.hpp, its defaults);
+  // v_max_mps and a_max_mps2 are not keys: the flight sets them from
+  // uav.limits (MpcConfig::set_limits).
+  control::MpcConfig mpc;
 
   WorldGeometry world() const;
   const Vec3& goal_W_m() const { return mission.waypoints_W_m.back(); }

@@ -141,6 +141,13 @@ struct Builder {
     k.kind = Kind::kVec3;
     return k;
   }
+  KeySpec& axes(const std::string& key, const std::string& unit, double lo, double hi, bool lo_open,
+                const std::string& meaning, std::function<Value(const Scenario&)> get,
+                std::function<void(Scenario&, const Value&)> set) {
+    KeySpec& k = number(key, unit, lo, hi, lo_open, meaning, std::move(get), std::move(set));
+    k.kind = Kind::kAxes;
+    return k;
+  }
   KeySpec& boolean(const std::string& key, const std::string& meaning, std::function<Value(const Scenario&)> get,
                    std::function<void(Scenario&, const Value&)> set) {
     KeySpec& k = number(key, "", 0, 0, false, meaning, std::move(get), std::move(set));
@@ -276,9 +283,13 @@ std::vector<KeySpec> build() {
   b.integer("horizon", "steps", 2, 200, "the first dt_first, the rest dt_rest", FIELD(mpc.horizon));
   b.number("dt_first", "s", 0.0, 1.0, true, "first step; must equal 1 / sim.control_rate_hz", FIELD(mpc.dt_first_s));
   b.number("dt_rest", "s", 0.0, 5.0, true, "the other steps", FIELD(mpc.dt_rest_s));
-  b.number("q_position", "1/m^2", 0.0, 1e9, true, "weight on position error", FIELD(mpc.q_position));
-  b.number("q_velocity", "s^2/m^2", 0.0, 1e9, false, "weight on velocity error", FIELD(mpc.q_velocity));
-  b.number("r_snap", "s^8/m^2", 0.0, 1e9, true, "weight on snap (the input)", FIELD(mpc.r_snap));
+  b.axes("q_position", "1/m^2", 0.0, 1e9, true, "Sec. III-E's Q on position error", FIELD(mpc.q_position));
+  b.axes("q_velocity", "s^2/m^2", 0.0, 1e9, false,
+         "Sec. III-E's Q on velocity (the reference velocity is 0: a damping weight)", FIELD(mpc.q_velocity));
+  b.axes("q_acceleration", "s^4/m^2", 0.0, 1e9, false, "Sec. III-E's Q on acceleration", FIELD(mpc.q_acceleration));
+  b.axes("q_jerk", "s^6/m^2", 0.0, 1e9, false, "Sec. III-E's Q on jerk", FIELD(mpc.q_jerk));
+  b.axes("p_snap", "s^8/m^2", 0.0, 1e9, true, "Sec. III-E's P on snap (the input), per dt_rest step", FIELD(mpc.p_snap))
+      .alias = "r_snap";
   b.vec3("j_max", "m/s^3", 0.0, 1e4, true, "hard jerk limits", FIELD(mpc.j_max_mps3));
   b.vec3("s_max", "m/s^4", 0.0, 1e5, true, "hard snap limits", FIELD(mpc.s_max_mps4));
   return b.keys;
@@ -293,6 +304,7 @@ std::string range_doc(const KeySpec& k) {
     case Kind::kNumber:
     case Kind::kOptionalNumber:
     case Kind::kVec3:
+    case Kind::kAxes:
       return std::string(k.lo_open ? "(" : "[") + fmt(k.lo) + ", " + fmt(k.hi) + "]";
     case Kind::kInteger:
       return "[" + fmt(k.lo) + ", " + fmt(k.hi) + "]";
@@ -315,6 +327,7 @@ std::string type_doc(const KeySpec& k) {
     case Kind::kString: return "string";
     case Kind::kChoice: return "choice";
     case Kind::kVec3: return "[x, y, z]";
+    case Kind::kAxes: return "number or [x, y, z]";
     case Kind::kCustom: return k.type_doc;
   }
   return "";
@@ -330,6 +343,9 @@ std::string default_doc(const KeySpec& k) {
   if (const std::int64_t* i = std::get_if<std::int64_t>(&v)) return std::to_string(*i);
   if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
   if (const std::string* s = std::get_if<std::string>(&v)) return s->empty() ? "\"\"" : *s;
+  if (const Vec3* p = std::get_if<Vec3>(&v); p != nullptr && k.kind == Kind::kAxes && axes_equal(*p)) {
+    return fmt(p->x());
+  }
   if (const Vec3* p = std::get_if<Vec3>(&v)) return "[" + fmt(p->x()) + ", " + fmt(p->y()) + ", " + fmt(p->z()) + "]";
   return "none";
 }
@@ -355,7 +371,9 @@ std::string schema_markdown() {
   o << "|---|---|---|---|---|---|\n";
   for (const KeySpec& k : scenario_keys()) {
     o << "| `" << k.path() << "` | " << type_doc(k) << " | " << k.unit << " | " << default_doc(k) << " | "
-      << range_doc(k) << " | " << k.meaning << " |\n";
+      << range_doc(k) << " | " << k.meaning;
+    if (!k.alias.empty()) o << " (its older name `" << k.alias << "` is still read)";
+    o << " |\n";
   }
   return o.str();
 }

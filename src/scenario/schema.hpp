@@ -21,12 +21,18 @@
 
 namespace apfsim::scenario {
 
+// A kAxes value that is one number for all three axes.
+inline bool axes_equal(const Vec3& v) { return v.x() == v.y() && v.y() == v.z(); }
+
 struct KeySpec {
-  enum class Kind { kNumber, kInteger, kBool, kString, kChoice, kVec3, kOptionalNumber, kCustom };
+  // kAxes: a per-axis member (Vec3) written as one number for all three axes
+  // or as [x, y, z]; written back as one number when the three are equal.
+  enum class Kind { kNumber, kInteger, kBool, kString, kChoice, kVec3, kAxes, kOptionalNumber, kCustom };
   using Value = std::variant<double, std::int64_t, bool, std::string, Vec3, std::optional<double>>;
 
   std::string section;  // "apf"; "" at the top level
   std::string key;      // "k_rt"
+  std::string alias;    // an older name still read (never written); "" for none
   Kind kind = Kind::kNumber;
   std::string unit;     // "m", "m/s", "" for none
   double lo = 0.0, hi = 0.0;  // numbers, integers and each element of a vec3

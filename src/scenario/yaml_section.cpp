@@ -171,6 +171,14 @@ Vec3 Section::vec3(const std::string& k, const Vec3& def, double lo, double hi, 
   return check_vec3(key(k), node_[k], lo, hi, lo_open);
 }
 
+Vec3 Section::axes(const std::string& k, const Vec3& def, double lo, double hi, bool lo_open) {
+  if (!has(k)) return def;
+  const YAML::Node n = node_[k];
+  if (n.IsSequence()) return check_vec3(key(k), n, lo, hi, lo_open);
+  if (!n.IsScalar()) fail(key(k), "expected a number or a list of 3 numbers" + got(n));
+  return Vec3::Constant(check_number(key(k), n, lo, hi, lo_open));
+}
+
 std::vector<double> Section::list(const std::string& k, size_t n, const std::string& what, double lo, double hi,
                                   bool lo_open) {
   if (!has(k)) fail(key(k), "required key missing");

@@ -59,6 +59,8 @@ class Section {
                        bool required = false);
   Vec3 vec3(const std::string& k, const Vec3& def, double lo, double hi, bool lo_open = false,
             bool required = false);
+  // A per-axis value: one number for all three axes, or [x, y, z].
+  Vec3 axes(const std::string& k, const Vec3& def, double lo, double hi, bool lo_open = false);
   // Exactly n numbers in [lo, hi] (or (lo, hi]); `what` describes the list
   // in messages, e.g. "[xmin, ymin, xmax, ymax]". Required.
   std::vector<double> list(const std::string& k, size_t n, const std::string& what, double lo, double hi,

@@ -154,9 +154,33 @@ TEST(MpcTracker, RampWithVelocityReferenceHasNoLag) {
   EXPECT_LT(max_err, 1e-6);
 }
 
+// The overshoot of a far step at the default q_velocity = 0 (the weight every
+// flight uses): about 0.21 m on a 20 m step; the damping weight 0.3 removes it
+// (FarStepIsBangBangWithSaturatedVelocity).
+TEST(MpcTracker, FarStepAtTheDefaultVelocityWeightOvershootsByDecimetres) {
+  MpcTracker m;
+  MpcConfig c;
+  ASSERT_EQ(c.q_velocity, Vec3::Zero());
+  c.v_max_mps = Vec3(2.0, 2.0, 1.0);
+  c.a_max_mps2 = Vec3(1.0, 1.0, 0.8);
+  ASSERT_TRUE(m.configure(c).ok());
+  m.reset(TrajectoryPoint{});
+  const Vec3 target(20.0, 0.0, 8.0);
+  std::vector<TrajectoryPoint> log;
+  RunStats st = run(&m, [&](double) { return target; }, 2500, 0.0, &log);
+  EXPECT_EQ(st.not_ok, 0);
+  EXPECT_NEAR(st.max_v[0], 2.0, 1e-6);
+  double max_p = 0.0;
+  for (const auto& sp : log) max_p = std::max(max_p, sp.p_W_m.x());
+  EXPECT_GT(max_p - 20.0, 0.1);
+  EXPECT_LT(max_p - 20.0, 0.3);
+  EXPECT_LT((st.last.p_W_m - target).norm(), 1e-3);
+}
+
 TEST(MpcTracker, FarStepIsBangBangWithSaturatedVelocity) {
   MpcTracker m;
   MpcConfig c;
+  c.q_velocity = Vec3::Constant(0.3);  // the damping weight
   c.v_max_mps = Vec3(2.0, 2.0, 1.0);
   c.a_max_mps2 = Vec3(1.0, 1.0, 0.8);
   ASSERT_TRUE(m.configure(c).ok());

@@ -114,7 +114,7 @@ struct MpcSharedSettings {
 struct ChainMpcConfig : MpcSharedSettings {
   // Cost weights.
   double q_p = 1.0;     // on (p - r)^2                     [1/u^2]
-  double q_v = 0.3;     // on (v - rv)^2, rv = 0 unless given [s^2/u^2]
+  double q_v = 0.0;     // on (v - rv)^2, rv = 0 unless given [s^2/u^2] (MpcConfig::q_velocity)
   double q_a = 0.0;     // on a^2                           [s^4/u^2]
   double q_j = 0.0;     // on j^2                           [s^6/u^2]
   double p_snap = 1e-4; // on s^2 per dt_rest_s             [s^8/u^2]

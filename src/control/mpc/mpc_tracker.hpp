@@ -31,8 +31,11 @@ namespace apfsim::control {
 struct MpcConfig : MpcSharedSettings {
   // Cost weights per axis (x, y, z).
   Vec3 q_position = Vec3::Constant(1.0);     // on (p - r)^2            [1/m^2]
-  Vec3 q_velocity = Vec3::Constant(0.3);     // on (v - rv)^2, rv = 0 unless given [s^2/m^2]
-                                             // (damping: removes overshoot, no ramp lag)
+  // On (v - rv)^2, rv = 0 unless given [s^2/m^2]: a damping weight. 0 is
+  // what every flight in the README was measured with; 0.3 removes the
+  // overshoot of a far step (test FarStepIsBangBangWithSaturatedVelocity)
+  // and changes S1 by 0.02 s (29.09 s vs 29.07 s) and S3 by 0.1 s.
+  Vec3 q_velocity = Vec3::Zero();
   Vec3 q_acceleration = Vec3::Zero();        // on a^2                  [s^4/m^2]
   Vec3 q_jerk = Vec3::Zero();                // on j^2                  [s^6/m^2]
   Vec3 p_snap = Vec3::Constant(1e-4);        // on s^2 per dt_rest_s    [s^8/m^2]
