@@ -8,13 +8,8 @@
 namespace apfsim::app {
 
 perception::ClusteringConfig clustering_config(const scenario::Scenario& s) {
-  perception::ClusteringConfig c;
+  perception::ClusteringConfig c = s.perception;
   c.ground_removal = s.ground;
-  c.ground_height_m = s.perception.ground_height_m;
-  c.voxel_m = s.perception.voxel_m;
-  c.tolerance_m = s.apf.cluster_tolerance_m;
-  c.min_points = s.perception.min_points;
-  c.max_points = s.perception.max_points;
   return c;
 }
 

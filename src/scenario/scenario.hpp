@@ -67,7 +67,6 @@ struct ApfSpec {
   // defaults, Table I's scenario 1): k_rt, k_rr, d0, f_threshold, d_min and
   // obstacle_point.
   planning::ApfParams forces;
-  double cluster_tolerance_m = 1.0;
   // Hysteresis (an extension): the APF switches off below this; unset, it is
   // f_threshold, the paper's single threshold.
   std::optional<double> f_threshold_off;
@@ -88,12 +87,13 @@ struct ApfSpec {
   double att_max_mps = 2.0;  // khatib method only: attractive force saturation
 };
 
-struct PerceptionSpec {
+// The perception section: the clustering's own config
+// (perception::ClusteringConfig: ground height, voxel, tolerance, point
+// bounds, with their defaults) and the back end. Its tolerance_m is the key
+// apf.cluster_tolerance (Table I lists it with the APF gains); ground_removal
+// is not a key: the flight sets it from world.ground.
+struct PerceptionSpec : perception::ClusteringConfig {
   ClusteringBackend backend = ClusteringBackend::kFast;
-  double ground_height_m = 0.3;  // points below this height are ground
-  double voxel_m = 0.0;          // 0 = no voxel filter
-  int min_points = 5;
-  int max_points = 1000000;
 };
 
 struct SimSpec {

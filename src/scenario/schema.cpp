@@ -238,7 +238,7 @@ std::vector<KeySpec> build() {
   b.number("k_rr", "", 0.0, 1e9, false, "rotational gain (Table I; ignored by conventional and khatib)", FIELD(apf.forces.k_rr));
   b.number("d0", "m", 0.0, 1000.0, true, "influence distance (Table I)", FIELD(apf.forces.d0_m));
   b.number("cluster_tolerance", "m", 0.0, 100.0, true, "Euclidean clustering tolerance, c_tolerance (Table I)",
-           FIELD(apf.cluster_tolerance_m));
+           FIELD(perception.tolerance_m));
   b.number("f_threshold", "", 0.0, 1e9, true, "the APF flies while |F_t| >= this (Table I)", FIELD(apf.forces.f_threshold));
   {
     KeySpec& k = b.number("f_threshold_off", "", 0.0, 1e9, true,

@@ -54,7 +54,7 @@ TEST(Scenario, MinimalFileGetsEveryDefault) {
   EXPECT_DOUBLE_EQ(s.apf.forces.k_rt, 153.0);
   EXPECT_DOUBLE_EQ(s.apf.forces.k_rr, 1720.0);
   EXPECT_DOUBLE_EQ(s.apf.forces.d0_m, 15.0);
-  EXPECT_DOUBLE_EQ(s.apf.cluster_tolerance_m, 1.0);
+  EXPECT_DOUBLE_EQ(s.perception.tolerance_m, 1.0);
   EXPECT_DOUBLE_EQ(s.apf.forces.f_threshold, 0.2);
   // VLP-16.
   EXPECT_EQ(s.sensor.channels, 16);
