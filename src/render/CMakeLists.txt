@@ -10,11 +10,17 @@ add_library(apfsim_render
   chart.cpp
   cairo_util.cpp
   camera.cpp
+  force_plot.cpp
   gl_context_osmesa.cpp
   image.cpp
   plot.cpp
   scene.cpp
+  scene_bounds.cpp
+  scene_camera.cpp
+  scene_draw.cpp
+  scene_geometry.cpp
   tessellate.cpp
+  xy_plot.cpp
 )
 target_include_directories(apfsim_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(apfsim_render

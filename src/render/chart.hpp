@@ -1,7 +1,7 @@
 // The chart toolkit of the 2D plots (internal to apfsim_render): the canvas,
 // the plot-area layout, title, grid, frame with ticks and labels, the legend,
-// polylines and the series palette, shared by the X-Y, compare, force
-// (plot.cpp) and bar (bar_plot.cpp) plots.
+// polylines and the series palette, shared by the X-Y and compare
+// (xy_plot.cpp), force (force_plot.cpp) and bar (bar_plot.cpp) plots.
 #pragma once
 
 #include "render/cairo_util.hpp"
