@@ -6,6 +6,7 @@
 #include "app/report.hpp"
 #include "render/bar_plot.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -137,168 +138,224 @@ class Progress {
 
 // ---------------------------------------------------------------- batch
 
-int run_batch(const BatchOptions& o) {
-  auto bad = [](const std::string& m) {
-    std::cerr << m << "\n";
-    return 2;
-  };
-  if (o.out_dir.empty()) return bad("apfsim batch: --out DIR is required");
-  if (o.scenarios.empty()) return bad("apfsim batch: no scenario given");
-  if (o.seeds.empty()) return bad("apfsim batch: no seeds");
-  // Validate every scenario once (with the first seed) and learn its name.
-  std::vector<std::string> names;
-  std::mutex load_mu;  // loading is serialized: urdfdom's log level and assimp are process-wide
-  auto load = [&](const std::string& path, std::uint64_t seed, scenario::Scenario* s) {
-    std::vector<scenario::Override> ov = o.overrides;
+namespace {
+
+int bad(const std::string& m) {
+  std::cerr << m << "\n";
+  return 2;
+}
+
+// One invocation of `apfsim batch`: the scenarios validated, the job list
+// against what is already complete, the worker threads, the reports.
+class BatchRun {
+ public:
+  explicit BatchRun(const BatchOptions& o) : o_(o) {}
+
+  // 0, or the exit code of a bad request (its message printed).
+  int prepare();
+  void run_pending();
+  int report();
+
+ private:
+  Status load(const std::string& path, std::uint64_t seed, scenario::Scenario* s) {
+    std::vector<scenario::Override> ov = o_.overrides;
     ov.push_back(scenario::Override{"seed", std::to_string(seed)});
-    std::lock_guard<std::mutex> l(load_mu);
+    std::lock_guard<std::mutex> l(load_mu_);
     return scenario::load_scenario(path, ov, s);
-  };
-  for (const auto& path : o.scenarios) {
+  }
+  size_t method_index(Method m) const {
+    return static_cast<size_t>(std::find(o_.methods.begin(), o_.methods.end(), m) - o_.methods.begin());
+  }
+  bool interrupted() const { return o_.interrupt && o_.interrupt->load(); }
+  // Every scenario loads (with the first seed) and has a name of its own.
+  int validate_scenarios(std::vector<std::string>* names);
+  // Runs whose summary.json is already there are read back, not rerun.
+  void read_complete_runs();
+  void announce();
+  // Flies job i and writes its run directory; false to stop this worker.
+  bool run_job(size_t i);
+  void worker();
+
+  const BatchOptions& o_;
+  std::mutex load_mu_;    // loading is serialized: urdfdom's log level and assimp are process-wide
+  std::mutex render_mu_;  // OSMesa contexts are not safe to create concurrently
+  std::vector<BatchJob> all_, jobs_;
+  std::vector<std::optional<BatchRow>> rows_;
+  std::vector<size_t> todo_;
+  std::optional<Progress> progress_;
+  int jobs_n_ = 1;
+  std::atomic<size_t> next_{0};
+  std::atomic<int> write_failures_{0};
+  std::mutex done_mu_;
+  std::condition_variable done_cv_;
+  int running_ = 0;
+};
+
+int BatchRun::validate_scenarios(std::vector<std::string>* names) {
+  for (const auto& path : o_.scenarios) {
     scenario::Scenario s;
-    if (Status st = load(path, o.seeds.front(), &s); !st.ok()) return bad(st.message);
-    if (std::find(names.begin(), names.end(), s.name) != names.end()) {
+    if (Status st = load(path, o_.seeds.front(), &s); !st.ok()) return bad(st.message);
+    if (std::find(names->begin(), names->end(), s.name) != names->end()) {
       return bad("apfsim batch: " + path + ": name '" + s.name + "' is used by another scenario of the batch");
     }
-    names.push_back(s.name);
-    if (o.log_rate_hz > 0.0) {
+    names->push_back(s.name);
+    if (o_.log_rate_hz > 0.0) {
       std::string e;
-      if (log_stride_for(o.log_rate_hz, s.sim.control_rate_hz, &e) == 0) {
-        char hz[32];
-        std::snprintf(hz, sizeof hz, "%g", o.log_rate_hz);
-        return bad("apfsim batch: --log-rate " + std::string(hz) + ": " + path + ": " + e);
+      if (log_stride_for(o_.log_rate_hz, s.sim.control_rate_hz, &e) == 0) {
+        return bad(fmt::format("apfsim batch: --log-rate {:g}: {}: {}", o_.log_rate_hz, path, e));
       }
     }
   }
-  const std::vector<BatchJob> all = batch_jobs(o.scenarios, names, o.methods, o.seeds);
-  if (all.size() > kMaxJobs) return bad("apfsim batch: more than " + std::to_string(kMaxJobs) + " runs");
-  const std::vector<BatchJob> jobs = shard_slice(all, o.shard_k, o.shard_n);
-  std::string err;
-  if (!make_dirs(o.out_dir + "/runs", &err)) return bad("apfsim batch: --out " + err);
+  return 0;
+}
 
-  auto method_index = [&](Method m) {
-    return static_cast<size_t>(std::find(o.methods.begin(), o.methods.end(), m) - o.methods.begin());
-  };
-  Progress progress(jobs.size(), o.methods, o.quiet);
-  std::vector<std::optional<BatchRow>> rows(jobs.size());
-  std::vector<size_t> todo;
-  for (size_t i = 0; i < jobs.size(); ++i) {
+void BatchRun::read_complete_runs() {
+  rows_.assign(jobs_.size(), std::nullopt);
+  for (size_t i = 0; i < jobs_.size(); ++i) {
     BatchRow r;
     std::string e;
-    if (fs::exists(o.out_dir + "/" + jobs[i].run_dir + "/summary.json") && read_run_row(o.out_dir, jobs[i].run_dir, &r, &e)) {
-      progress.add_done(method_index(jobs[i].method), r.summary.status == RunStatus::kReachedGoal, true);
-      rows[i] = std::move(r);
+    if (fs::exists(o_.out_dir + "/" + jobs_[i].run_dir + "/summary.json") &&
+        read_run_row(o_.out_dir, jobs_[i].run_dir, &r, &e)) {
+      progress_->add_done(method_index(jobs_[i].method), r.summary.status == RunStatus::kReachedGoal, true);
+      rows_[i] = std::move(r);
     } else {
-      todo.push_back(i);
+      todo_.push_back(i);
     }
   }
-  const int jobs_n = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
-  const int workers = static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs_n), std::max<size_t>(1, todo.size())));
-  if (!o.quiet) {
-    std::string m = "batch: " + std::to_string(jobs.size()) + " runs";
-    if (o.shard_n > 1) m += " (shard " + std::to_string(o.shard_k) + "/" + std::to_string(o.shard_n) + " of " +
-                            std::to_string(all.size()) + ")";
-    m += ", " + std::to_string(jobs.size() - todo.size()) + " already complete, " + std::to_string(jobs_n) +
-         " at a time -> " + o.out_dir;
-    progress.message(m);
-  }
+}
 
-  std::atomic<size_t> next{0};
-  std::atomic<int> write_failures{0};
-  std::mutex render_mu;  // OSMesa contexts are not safe to create concurrently
-  std::mutex done_mu;
-  std::condition_variable done_cv;
-  int running = workers;
-  auto interrupted = [&] { return o.interrupt && o.interrupt->load(); };
-  auto worker = [&] {
-    while (!interrupted()) {
-      const size_t t = next.fetch_add(1);
-      if (t >= todo.size()) break;
-      const size_t i = todo[t];
-      const BatchJob& job = jobs[i];
-      const std::string tag = job.scenario_name + " " + method_name(job.method) + " seed " + std::to_string(job.seed);
-      scenario::Scenario s;
-      if (Status st = load(job.scenario_path, job.seed, &s); !st.ok()) {
-        progress.add_error();
-        progress.message("batch: " + tag + ": " + st.message);
-        continue;
-      }
-      RunOptions ro;
-      ro.method = job.method;
-      ro.interrupt = o.interrupt;
-      RunResult result;
-      if (Status st = run_flight(s, ro, &result); !st.ok()) {
-        progress.add_error();
-        progress.message("batch: " + tag + ": " + st.message);
-        continue;
-      }
-      if (result.summary.status == RunStatus::kInterrupted) break;  // not a result: rerun it next time
-      const std::string dir = o.out_dir + "/" + job.run_dir;
-      RenderOptions render;
-      render.enabled = o.render;
-      render.width = o.image_width;
-      render.height = o.image_height;
-      std::string e;
-      bool ok = make_dirs(dir, &e);
-      if (ok) {
-        std::unique_lock<std::mutex> l(render_mu, std::defer_lock);
-        if (o.render) l.lock();
-        std::string stride_error;
-        const int stride = o.log_rate_hz > 0.0 ? log_stride_for(o.log_rate_hz, s.sim.control_rate_hz, &stride_error) : 1;
-        ok = write_run_outputs(dir, s, result, render, &e, std::max(1, stride));
-      }
-      BatchRow r;
-      if (ok) ok = read_run_row(o.out_dir, job.run_dir, &r, &e);
-      if (!ok) {
-        ++write_failures;
-        progress.add_error();
-        progress.message("batch: " + tag + ": " + e);
-        continue;
-      }
-      progress.add_done(method_index(job.method), r.summary.status == RunStatus::kReachedGoal, false);
-      rows[i] = std::move(r);
-      done_cv.notify_all();
-    }
-    std::lock_guard<std::mutex> l(done_mu);
-    --running;
-    done_cv.notify_all();
+void BatchRun::announce() {
+  if (o_.quiet) return;
+  std::string m = "batch: " + std::to_string(jobs_.size()) + " runs";
+  if (o_.shard_n > 1) {
+    m += " (shard " + std::to_string(o_.shard_k) + "/" + std::to_string(o_.shard_n) + " of " +
+         std::to_string(all_.size()) + ")";
+  }
+  m += ", " + std::to_string(jobs_.size() - todo_.size()) + " already complete, " + std::to_string(jobs_n_) +
+       " at a time -> " + o_.out_dir;
+  progress_->message(m);
+}
+
+int BatchRun::prepare() {
+  if (o_.out_dir.empty()) return bad("apfsim batch: --out DIR is required");
+  if (o_.scenarios.empty()) return bad("apfsim batch: no scenario given");
+  if (o_.seeds.empty()) return bad("apfsim batch: no seeds");
+  std::vector<std::string> names;
+  if (int rc = validate_scenarios(&names); rc != 0) return rc;
+  all_ = batch_jobs(o_.scenarios, names, o_.methods, o_.seeds);
+  if (all_.size() > kMaxJobs) return bad("apfsim batch: more than " + std::to_string(kMaxJobs) + " runs");
+  jobs_ = shard_slice(all_, o_.shard_k, o_.shard_n);
+  std::string err;
+  if (!make_dirs(o_.out_dir + "/runs", &err)) return bad("apfsim batch: --out " + err);
+  progress_.emplace(jobs_.size(), o_.methods, o_.quiet);
+  read_complete_runs();
+  jobs_n_ = o_.jobs > 0 ? o_.jobs : std::max(1u, std::thread::hardware_concurrency());
+  announce();
+  return 0;
+}
+
+bool BatchRun::run_job(size_t i) {
+  const BatchJob& job = jobs_[i];
+  const std::string tag = job.scenario_name + " " + method_name(job.method) + " seed " + std::to_string(job.seed);
+  auto failed = [&](const std::string& message) {
+    progress_->add_error();
+    progress_->message("batch: " + tag + ": " + message);
+    return true;  // the next job still runs
   };
+  scenario::Scenario s;
+  if (Status st = load(job.scenario_path, job.seed, &s); !st.ok()) return failed(st.message);
+  RunOptions ro;
+  ro.method = job.method;
+  ro.interrupt = o_.interrupt;
+  RunResult result;
+  if (Status st = run_flight(s, ro, &result); !st.ok()) return failed(st.message);
+  if (result.summary.status == RunStatus::kInterrupted) return false;  // not a result: rerun it next time
+  const std::string dir = o_.out_dir + "/" + job.run_dir;
+  RenderOptions render;
+  render.enabled = o_.render;
+  render.width = o_.image_width;
+  render.height = o_.image_height;
+  std::string e;
+  bool ok = make_dirs(dir, &e);
+  if (ok) {
+    std::unique_lock<std::mutex> l(render_mu_, std::defer_lock);
+    if (o_.render) l.lock();
+    std::string stride_error;
+    const int stride = o_.log_rate_hz > 0.0 ? log_stride_for(o_.log_rate_hz, s.sim.control_rate_hz, &stride_error) : 1;
+    ok = write_run_outputs(dir, s, result, render, &e, std::max(1, stride));
+  }
+  BatchRow r;
+  if (ok) ok = read_run_row(o_.out_dir, job.run_dir, &r, &e);
+  if (!ok) {
+    ++write_failures_;
+    return failed(e);
+  }
+  progress_->add_done(method_index(job.method), r.summary.status == RunStatus::kReachedGoal, false);
+  rows_[i] = std::move(r);
+  done_cv_.notify_all();
+  return true;
+}
+
+void BatchRun::worker() {
+  while (!interrupted()) {
+    const size_t t = next_.fetch_add(1);
+    if (t >= todo_.size() || !run_job(todo_[t])) break;
+  }
+  std::lock_guard<std::mutex> l(done_mu_);
+  --running_;
+  done_cv_.notify_all();
+}
+
+void BatchRun::run_pending() {
+  const int workers =
+      static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs_n_), std::max<size_t>(1, todo_.size())));
   std::vector<std::thread> pool;
-  if (!todo.empty()) {
-    for (int w = 0; w < workers; ++w) pool.emplace_back(worker);
-  } else {
-    running = 0;
+  running_ = todo_.empty() ? 0 : workers;
+  if (!todo_.empty()) {
+    for (int w = 0; w < workers; ++w) pool.emplace_back([this] { worker(); });
   }
   {
-    std::unique_lock<std::mutex> l(done_mu);
-    while (running > 0) {
-      done_cv.wait_for(l, std::chrono::milliseconds(250));
+    std::unique_lock<std::mutex> l(done_mu_);
+    while (running_ > 0) {
+      done_cv_.wait_for(l, std::chrono::milliseconds(250));
       l.unlock();
-      progress.tick(false);
+      progress_->tick(false);
       l.lock();
     }
   }
   for (auto& t : pool) t.join();
-  progress.tick(true);
+  progress_->tick(true);
+}
 
+int BatchRun::report() {
   std::vector<BatchRow> complete;
-  for (auto& r : rows) {
+  for (auto& r : rows_) {
     if (r) complete.push_back(std::move(*r));
   }
-  if (!write_batch_reports(o.out_dir, complete, &err)) {
+  std::string err;
+  if (!write_batch_reports(o_.out_dir, complete, &err)) {
     std::cerr << "apfsim batch: " << err << "\n";
     return 1;
   }
-  if (!o.quiet) {
+  if (!o_.quiet) {
     std::fprintf(stderr, "batch: %zu of %zu runs complete -> %s/results.csv, report.md, report.png\n",
-                 complete.size(), jobs.size(), o.out_dir.c_str());
+                 complete.size(), jobs_.size(), o_.out_dir.c_str());
   }
   if (interrupted()) {
     std::fprintf(stderr, "batch: interrupted; rerun the same command to finish the remaining %zu runs\n",
-                 jobs.size() - complete.size());
+                 jobs_.size() - complete.size());
     return 130;
   }
-  return write_failures > 0 ? 1 : 0;
+  return write_failures_ > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+int run_batch(const BatchOptions& o) {
+  BatchRun batch(o);
+  if (int rc = batch.prepare(); rc != 0) return rc;
+  batch.run_pending();
+  return batch.report();
 }
 
 }  // namespace apfsim::app

@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <memory>
+#include <optional>
 
 namespace apfsim::app {
 
@@ -117,242 +119,324 @@ bool finite_state(const VehicleState& s) {
 
 }  // namespace
 
-Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunResult* out) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  *out = RunResult{};
-  RunSummary& sum = out->summary;
-  sum.scenario = s.name;
-  sum.method = options.method;
-  sum.seed = s.seed;
+namespace {
 
-  // Plan.
-  if (Status st = plan_scenario(s, &out->trajectory); !st.ok()) {
-    return Status::Error(st.code, s.path + ": mission.waypoints: planning failed: " + st.message);
-  }
-  const planning::Trajectory& traj = out->trajectory;
-  sum.planned_duration_s = traj.duration_s();
-  sum.planned_length_m = traj.path().arc_length_m();
-  out->planned_samples = traj.sample_uniform(s.sim.control_rate_hz);
-  const double time_limit = s.time_limit_s ? *s.time_limit_s : 3.0 * traj.duration_s() + 30.0;
-  out->resolved_time_limit_s = time_limit;
-  sum.time_limit_s = time_limit;
+using Fault = FaultInjection::Kind;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-  // Vehicle and world.
-  sim::VehicleModel vehicle;
-  if (Status st = sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vehicle); !st.ok()) {
-    return Status::Error(st.code, s.path + ": uav.urdf: " + st.message);
+// One run: set up once (plan, vehicle, world, sensing, flight stack,
+// supervisor), then one tick per control period until the run ends.
+class FlightLoop {
+ public:
+  FlightLoop(const scenario::Scenario& s, const RunOptions& options, RunResult* out)
+      : s_(s), options_(options), out_(out), sum_(out->summary) {}
+
+  Status setup();
+  void run();
+  void finish();
+
+ private:
+  enum class Next { kContinue, kStop };
+
+  Status plan();
+  Status build_world();
+  Status configure_controllers();
+  RunMetricsConfig metrics_config() const;
+  Next tick(long k);
+  void perceive(long k, double t, const VehicleState& x);
+  // The forces at the point the cloud is seen from (or the centre of mass,
+  // apf.evaluate_at), the supervisor's switch and the MPC reference.
+  bool supervise(double t, const VehicleState& x, bool fault_now, LogRow* row);
+  void log_tick(long k, double t, const VehicleState& x, const TrajectoryPoint& planned, bool active,
+                const Status& mpc_status, LogRow* row);
+  // Diverged, reached the goal, interrupted, or out of time: kStop.
+  Next check_end(long k, double t, const VehicleState& x, const Status& mpc_status);
+  // The PID cascade over the physics substeps of one control period.
+  Next step_physics(const VehicleState& x, bool fault_now);
+
+  const scenario::Scenario& s_;
+  const RunOptions& options_;
+  RunResult* out_;
+  RunSummary& sum_;
+  std::chrono::steady_clock::time_point wall_start_ = std::chrono::steady_clock::now();
+
+  sim::VehicleModel vehicle_;
+  WorldGeometry world_;
+  std::unique_ptr<sim::PhysicsWorld> physics_;
+  std::unique_ptr<Sensing> sensing_;
+  FlightStack stack_;
+  planning::ApfParams apf_;
+  std::optional<planning::TrajectoryHeading> heading_;
+  planning::ApfSupervisor supervisor_;
+  std::optional<RunMetrics> metrics_;
+
+  std::vector<Vec3> reference_;
+  std::vector<PerceivedObstacle> obstacles_;
+  Vec3 goal_ = Vec3::Zero();
+  double dt_c_ = 0.01;
+  int substeps_ = 1;
+  int scan_every_ = 0;
+  long max_ticks_ = 0;
+  double perception_s_ = 0.0;
+  bool fault_pending_ = false;
+  const Mat3 R_BS_ = Mat3::Identity();  // lidar link axes = body axes
+};
+
+Status FlightLoop::plan() {
+  if (Status st = plan_scenario(s_, &out_->trajectory); !st.ok()) {
+    return Status::Error(st.code, s_.path + ": mission.waypoints: planning failed: " + st.message);
   }
-  const WorldGeometry world = s.world();
+  const planning::Trajectory& traj = out_->trajectory;
+  sum_.planned_duration_s = traj.duration_s();
+  sum_.planned_length_m = traj.path().arc_length_m();
+  out_->planned_samples = traj.sample_uniform(s_.sim.control_rate_hz);
+  const double time_limit = s_.time_limit_s ? *s_.time_limit_s : 3.0 * traj.duration_s() + 30.0;
+  out_->resolved_time_limit_s = time_limit;
+  sum_.time_limit_s = time_limit;
+  return Status::Ok();
+}
+
+Status FlightLoop::build_world() {
+  if (Status st = sim::load_vehicle_model(s_.uav.urdf, s_.uav.rotors, &vehicle_); !st.ok()) {
+    return Status::Error(st.code, s_.path + ": uav.urdf: " + st.message);
+  }
+  world_ = s_.world();
   sim::PhysicsConfig pc;
-  pc.rate_hz = s.sim.physics_rate_hz;
-  sim::PhysicsWorld physics(vehicle, world, pc);
-  physics.reset(s.uav.start_W_m, s.uav.start_yaw_rad);
-
-  std::unique_ptr<Sensing> sensing;
-  if (s.sensor.enabled) {
-    if (Status st = Sensing::create(s, &physics, &sensing); !st.ok()) {
-      return Status::Error(st.code, s.path + ": " + st.message);
+  pc.rate_hz = s_.sim.physics_rate_hz;
+  physics_ = std::make_unique<sim::PhysicsWorld>(vehicle_, world_, pc);
+  physics_->reset(s_.uav.start_W_m, s_.uav.start_yaw_rad);
+  if (s_.sensor.enabled) {
+    if (Status st = Sensing::create(s_, physics_.get(), &sensing_); !st.ok()) {
+      return Status::Error(st.code, s_.path + ": " + st.message);
     }
   }
+  return Status::Ok();
+}
 
-  FlightStack stack;
-  if (Status st = stack.configure(s, vehicle.params); !st.ok()) {
-    return Status::Error(st.code, s.path + ": " + st.message);
+Status FlightLoop::configure_controllers() {
+  if (Status st = stack_.configure(s_, vehicle_.params); !st.ok()) {
+    return Status::Error(st.code, s_.path + ": " + st.message);
   }
-  stack.reset(physics.state(), s.uav.start_yaw_rad);
-
-  const planning::ApfParams apf = apf_params(s, options.method);
-  planning::TrajectoryHeading heading(traj, s.route_W_m());
-  planning::ApfSupervisor supervisor;
-  if (Status st = supervisor.configure(supervisor_config(s, options.method), &traj, stack.reference_offsets_s());
+  stack_.reset(physics_->state(), s_.uav.start_yaw_rad);
+  apf_ = apf_params(s_, options_.method);
+  heading_.emplace(out_->trajectory, s_.route_W_m());
+  if (Status st = supervisor_.configure(supervisor_config(s_, options_.method), &out_->trajectory,
+                                        stack_.reference_offsets_s());
       !st.ok()) {
-    return Status::Error(st.code, s.path + ": apf: " + st.message);
+    return Status::Error(st.code, s_.path + ": apf: " + st.message);
   }
-  std::vector<Vec3> reference;
-  const Vec3 goal = s.goal_W_m();
-  const double dt_c = 1.0 / s.sim.control_rate_hz;
-  const int substeps = static_cast<int>(std::lround(s.sim.physics_rate_hz / s.sim.control_rate_hz));
-  const int scan_every = sensing ? static_cast<int>(std::lround(s.sim.control_rate_hz / s.sensor.rate_hz)) : 0;
-  const long max_ticks = static_cast<long>(std::ceil(time_limit / dt_c));
-  const Mat3 R_BS = Mat3::Identity();  // lidar link axes = body axes
+  return Status::Ok();
+}
 
-  std::vector<PerceivedObstacle> obstacles;
+RunMetricsConfig FlightLoop::metrics_config() const {
   RunMetricsConfig mc;
-  mc.start_W_m = s.uav.start_W_m;
-  mc.goal_W_m = goal;
-  mc.goal_tolerance_m = s.mission.goal_tolerance_m;
-  mc.dt_s = dt_c;
-  mc.distance_to_path_m = [&traj](const Vec3& p) { return traj.path().distance_to_path_m(p); };
-  RunMetrics metrics(mc);
-  double perception_s = 0.0;
-  out->log.reserve(static_cast<size_t>(std::min<long>(max_ticks + 1, 2'000'000)));
-  sum.status = RunStatus::kTimeout;
+  mc.start_W_m = s_.uav.start_W_m;
+  mc.goal_W_m = goal_;
+  mc.goal_tolerance_m = s_.mission.goal_tolerance_m;
+  mc.dt_s = dt_c_;
+  const planning::Trajectory* traj = &out_->trajectory;
+  mc.distance_to_path_m = [traj](const Vec3& p) { return traj->path().distance_to_path_m(p); };
+  return mc;
+}
 
-  using Fault = FaultInjection::Kind;
-  bool fault_pending = options.fault.kind != Fault::kNone;
-  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+Status FlightLoop::setup() {
+  sum_.scenario = s_.name;
+  sum_.method = options_.method;
+  sum_.seed = s_.seed;
+  if (Status st = plan(); !st.ok()) return st;
+  if (Status st = build_world(); !st.ok()) return st;
+  if (Status st = configure_controllers(); !st.ok()) return st;
+  goal_ = s_.goal_W_m();
+  dt_c_ = 1.0 / s_.sim.control_rate_hz;
+  substeps_ = static_cast<int>(std::lround(s_.sim.physics_rate_hz / s_.sim.control_rate_hz));
+  scan_every_ = sensing_ ? static_cast<int>(std::lround(s_.sim.control_rate_hz / s_.sensor.rate_hz)) : 0;
+  max_ticks_ = static_cast<long>(std::ceil(out_->resolved_time_limit_s / dt_c_));
+  metrics_.emplace(metrics_config());
+  out_->log.reserve(static_cast<size_t>(std::min<long>(max_ticks_ + 1, 2'000'000)));
+  sum_.status = RunStatus::kTimeout;
+  fault_pending_ = options_.fault.kind != Fault::kNone;
+  return Status::Ok();
+}
 
-  for (long k = 0; k <= max_ticks; ++k) {
-    const double t = k * dt_c;
-    const bool fault_now = fault_pending && t >= options.fault.at_s - 1e-9;
-    if (fault_now) fault_pending = false;
-    const VehicleState x = physics.state();
-    if (!finite_state(x)) {
-      sum.status = RunStatus::kDiverged;
-      sum.message = "non-finite vehicle state at t = " + std::to_string(t) + " s";
-      break;
-    }
+void FlightLoop::perceive(long k, double t, const VehicleState& x) {
+  if (!sensing_ || k % scan_every_ != 0) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Mat3 R_WB = x.q_WB.toRotationMatrix();
+  const Vec3 p_lidar = x.p_W_m + R_WB * vehicle_.params.p_B_lidar_m;
+  obstacles_ = sensing_->scan(p_lidar, R_WB * R_BS_);
+  perception_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (options_.on_cloud) options_.on_cloud(sum_.scans, t, sensing_->last_scan().points_W_m);
+  ++sum_.scans;
+}
 
-    // Perception at the sensor rate, from the moving vehicle.
-    if (sensing && k % scan_every == 0) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const Mat3 R_WB = x.q_WB.toRotationMatrix();
-      const Vec3 p_lidar = x.p_W_m + R_WB * vehicle.params.p_B_lidar_m;
-      obstacles = sensing->scan(p_lidar, R_WB * R_BS);
-      perception_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (options.on_cloud) options.on_cloud(sum.scans, t, sensing->last_scan().points_W_m);
-      ++sum.scans;
-    }
+bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogRow* row) {
+  const TrajectoryPoint planned_now = out_->trajectory.sample(t);
+  const double phi = (*heading_)(planned_now, x.p_W_m);
+  const Vec3 q_apf = s_.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
+                         ? x.p_W_m
+                         : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle_.params.p_B_lidar_m);
+  const planning::ApfForces f = planning::compute_repulsive_forces(q_apf, phi, obstacles_, apf_);
+  row->f_rt = f.f_rt;
+  row->f_rr = f.f_rr;
+  row->f_t = f.f_t;
+  row->f_t_norm = f.f_t.norm();
+  row->phi_rad = phi;
+  row->clusters = static_cast<int>(obstacles_.size());
+  row->plan_p_W_m = planned_now.p_W_m;
 
-    // APF supervisor: the forces at the point the cloud is seen from (or
-    // the centre of mass, apf.evaluate_at), the switch and the reference.
-    LogRow row;
-    row.t_s = t;
-    const TrajectoryPoint planned_now = traj.sample(t);
-    const double phi = heading(planned_now, x.p_W_m);
-    const Vec3 q_apf = s.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
-                           ? x.p_W_m
-                           : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle.params.p_B_lidar_m);
-    const planning::ApfForces f = planning::compute_repulsive_forces(q_apf, phi, obstacles, apf);
-    row.f_rt = f.f_rt;
-    row.f_rr = f.f_rr;
-    row.f_t = f.f_t;
-    row.f_t_norm = f.f_t.norm();
-    row.phi_rad = phi;
-    row.clusters = static_cast<int>(obstacles.size());
+  planning::SupervisorInput sin;
+  sin.t_s = t;
+  sin.q_W_m = x.p_W_m;
+  sin.p_virtual_W_m = stack_.setpoint().p_W_m;
+  sin.forces = f;
+  sin.goal_W_m = goal_;
+  const planning::SupervisorTick& decision = supervisor_.tick(sin, &reference_);
+  row->apf_active = decision.active;
+  if (fault_now && options_.fault.kind == Fault::kReference) reference_[0].x() = kNaN;
+  stack_.set_reference(reference_);
+  return decision.active;
+}
 
-    planning::SupervisorInput sin;
-    sin.t_s = t;
-    sin.q_W_m = x.p_W_m;
-    sin.p_virtual_W_m = stack.setpoint().p_W_m;
-    sin.forces = f;
-    sin.goal_W_m = goal;
-    const planning::SupervisorTick& decision = supervisor.tick(sin, &reference);
-    row.apf_active = decision.active;
-    if (fault_now && options.fault.kind == Fault::kReference) reference[0].x() = kNaN;
-    stack.set_reference(reference);
+void FlightLoop::log_tick(long k, double t, const VehicleState& x, const TrajectoryPoint& sp, bool active,
+                          const Status& mpc_status, LogRow* row) {
+  row->mpc_status = static_cast<int>(mpc_status.code);
+  row->sp_p_W_m = sp.p_W_m;
+  row->sp_v_W_mps = sp.v_W_mps;
+  row->sp_a_W_mps2 = sp.a_W_mps2;
+  row->sp_yaw_rad = sp.yaw_rad;
+  row->p_W_m = x.p_W_m;
+  row->v_W_mps = x.v_W_mps;
+  row->rpy_rad = rpy_of(x.q_WB);
+  row->clearance_m = world_.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world_, x.p_W_m);
+  MetricSample ms;
+  ms.t_s = t;
+  ms.p_W_m = x.p_W_m;
+  ms.v_W_mps = x.v_W_mps;
+  ms.apf_active = active;
+  if (!world_.obstacles.empty()) ms.clearance_m = row->clearance_m;
+  metrics_->add(ms);
+  if (k % static_cast<long>(std::lround(s_.sim.control_rate_hz)) == 0) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = x.q_WB.toRotationMatrix();
+    X.translation() = x.p_W_m;
+    out_->pose_history.push_back(X);
+  }
+  out_->log.push_back(*row);
+  sum_.sim_time_s = t;
+}
 
-    // MPC tick (100 Hz) and the PID cascade over the physics substeps.
-    const Status mpc_status = stack.tick_mpc(x);
-    row.mpc_status = static_cast<int>(mpc_status.code);
-    const TrajectoryPoint& sp = stack.setpoint();
-    row.sp_p_W_m = sp.p_W_m;
-    row.sp_v_W_mps = sp.v_W_mps;
-    row.sp_a_W_mps2 = sp.a_W_mps2;
-    row.sp_yaw_rad = sp.yaw_rad;
-    row.plan_p_W_m = planned_now.p_W_m;
-    row.p_W_m = x.p_W_m;
-    row.v_W_mps = x.v_W_mps;
-    row.rpy_rad = rpy_of(x.q_WB);
+FlightLoop::Next FlightLoop::check_end(long k, double t, const VehicleState& x, const Status& mpc_status) {
+  const TrajectoryPoint& sp = stack_.setpoint();
+  if (mpc_status.code == Status::Code::kNonFinite || !sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
+    sum_.status = RunStatus::kDiverged;
+    sum_.message = "non-finite setpoint at t = " + std::to_string(t) + " s: " +
+                   (mpc_status.ok() ? std::string("mpc: non-finite output") : mpc_status.message);
+    return Next::kStop;
+  }
+  if ((x.p_W_m - goal_).norm() <= s_.mission.goal_tolerance_m) {
+    sum_.status = RunStatus::kReachedGoal;
+    sum_.reached_goal = true;
+    sum_.time_to_goal_s = t;
+    return Next::kStop;
+  }
+  if (options_.interrupt && options_.interrupt->load()) {
+    sum_.status = RunStatus::kInterrupted;
+    sum_.message = "interrupted by a signal";
+    return Next::kStop;
+  }
+  return k == max_ticks_ ? Next::kStop : Next::kContinue;
+}
 
-    // Metrics of this tick.
-    row.clearance_m = world.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world, x.p_W_m);
-    MetricSample ms;
-    ms.t_s = t;
-    ms.p_W_m = x.p_W_m;
-    ms.v_W_mps = x.v_W_mps;
-    ms.apf_active = decision.active;
-    if (!world.obstacles.empty()) ms.clearance_m = row.clearance_m;
-    metrics.add(ms);
-    if (k % static_cast<long>(std::lround(s.sim.control_rate_hz)) == 0) {
-      Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-      X.linear() = x.q_WB.toRotationMatrix();
-      X.translation() = x.p_W_m;
-      out->pose_history.push_back(X);
+FlightLoop::Next FlightLoop::step_physics(const VehicleState& x, bool fault_now) {
+  sim::PhysicsWorld& physics = *physics_;
+  if (fault_now && options_.fault.kind == Fault::kVehicleState) {
+    physics.set_velocity(Vec3(kNaN, kNaN, kNaN), x.w_B_radps);
+  }
+  for (int i = 0; i < substeps_; ++i) {
+    VehicleState xi = physics.state();
+    if (fault_now && i == 0 && options_.fault.kind == Fault::kAttitude) xi.w_B_radps.x() = kNaN;
+    const Status att = stack_.tick_attitude(xi, physics.dt_s());
+    const bool controller_diverged = att.code == Status::Code::kNonFinite && finite_state(xi);
+    if (controller_diverged || !finite_state(xi)) {
+      // A finite state in and a non-finite demand out is the controller itself.
+      sum_.message = controller_diverged
+                         ? "non-finite attitude control at t = " + std::to_string(physics.time_s()) + " s: " +
+                               att.message
+                         : "non-finite vehicle state at t = " + std::to_string(physics.time_s()) +
+                               " s (attitude loop: " + att.message + ")";
+      sum_.status = RunStatus::kDiverged;
+      sum_.sim_time_s = physics.time_s();
+      return Next::kStop;
     }
-    out->log.push_back(row);
-    sum.sim_time_s = t;
-
-    if (mpc_status.code == Status::Code::kNonFinite || !sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
-      sum.status = RunStatus::kDiverged;
-      sum.message = "non-finite setpoint at t = " + std::to_string(t) + " s: " +
-                    (mpc_status.ok() ? std::string("mpc: non-finite output") : mpc_status.message);
-      break;
-    }
-    if ((x.p_W_m - goal).norm() <= s.mission.goal_tolerance_m) {
-      sum.status = RunStatus::kReachedGoal;
-      sum.reached_goal = true;
-      sum.time_to_goal_s = t;
-      break;
-    }
-    if (options.interrupt && options.interrupt->load()) {
-      sum.status = RunStatus::kInterrupted;
-      sum.message = "interrupted by a signal";
-      break;
-    }
-    if (k == max_ticks) break;
-
-    if (fault_now && options.fault.kind == Fault::kVehicleState) {
-      physics.set_velocity(Vec3(kNaN, kNaN, kNaN), x.w_B_radps);
-    }
-    bool collided = false, attitude_diverged = false;
-    for (int i = 0; i < substeps; ++i) {
-      VehicleState xi = physics.state();
-      if (fault_now && i == 0 && options.fault.kind == Fault::kAttitude) xi.w_B_radps.x() = kNaN;
-      const Status att = stack.tick_attitude(xi, physics.dt_s());
-      if (att.code == Status::Code::kNonFinite && finite_state(xi)) {
-        // A finite state in, a non-finite demand out: the controller itself.
-        sum.message = "non-finite attitude control at t = " + std::to_string(physics.time_s()) + " s: " + att.message;
-        attitude_diverged = true;
-        break;
-      }
-      if (!finite_state(xi)) {
-        sum.message = "non-finite vehicle state at t = " + std::to_string(physics.time_s()) + " s (attitude loop: " +
-                      att.message + ")";
-        attitude_diverged = true;
-        break;
-      }
-      physics.set_rotor_commands(stack.rotor_commands_N());
-      physics.step();
-      const sim::ContactInfo ci = physics.contact();
-      if (ci.in_contact) {
-        collided = true;
-        sum.collision_obstacle = ci.obstacle_index;
-        break;
-      }
-    }
-    if (attitude_diverged) {
-      sum.status = RunStatus::kDiverged;
-      sum.sim_time_s = physics.time_s();
-      break;
-    }
-    if (collided) {
-      sum.status = RunStatus::kCollision;
-      sum.collided = true;
-      const VehicleState xc = physics.state();
-      sum.sim_time_s = physics.time_s();
-      metrics.add_final_point(xc.p_W_m);
-      sum.message = sum.collision_obstacle == -1
-                        ? std::string("hit the ground")
-                        : "hit world.obstacles[" + std::to_string(sum.collision_obstacle) + "]";
-      break;
+    physics.set_rotor_commands(stack_.rotor_commands_N());
+    physics.step();
+    const sim::ContactInfo ci = physics.contact();
+    if (ci.in_contact) {
+      sum_.collision_obstacle = ci.obstacle_index;
+      sum_.status = RunStatus::kCollision;
+      sum_.collided = true;
+      sum_.sim_time_s = physics.time_s();
+      metrics_->add_final_point(physics.state().p_W_m);
+      sum_.message = sum_.collision_obstacle == -1
+                         ? std::string("hit the ground")
+                         : "hit world.obstacles[" + std::to_string(sum_.collision_obstacle) + "]";
+      return Next::kStop;
     }
   }
+  return Next::kContinue;
+}
 
-  sum.final_distance_m = metrics.final_distance_m();
-  sum.path_length_m = metrics.path_length_m();
-  sum.min_clearance_m = metrics.min_clearance_m();
-  sum.max_deviation_m = metrics.max_deviation_m();
-  sum.apf_activations = metrics.apf_activations();
-  sum.apf_active_s = metrics.apf_active_s();
-  sum.returned_to_trajectory = metrics.returned_to_trajectory();
-  sum.oscillation = metrics.oscillation();
-  sum.approach_reversals = metrics.approach_reversals();
-  if (sum.scans > 0) sum.perception_ms_per_scan = 1e3 * perception_s / sum.scans;
-  if (sensing) out->last_cloud = sensing->last_scan().points_W_m;
+FlightLoop::Next FlightLoop::tick(long k) {
+  const double t = k * dt_c_;
+  const bool fault_now = fault_pending_ && t >= options_.fault.at_s - 1e-9;
+  if (fault_now) fault_pending_ = false;
+  const VehicleState x = physics_->state();
+  if (!finite_state(x)) {
+    sum_.status = RunStatus::kDiverged;
+    sum_.message = "non-finite vehicle state at t = " + std::to_string(t) + " s";
+    return Next::kStop;
+  }
+  perceive(k, t, x);
+  LogRow row;
+  row.t_s = t;
+  const bool active = supervise(t, x, fault_now, &row);
+  const Status mpc_status = stack_.tick_mpc(x);  // 100 Hz
+  log_tick(k, t, x, stack_.setpoint(), active, mpc_status, &row);
+  if (check_end(k, t, x, mpc_status) == Next::kStop) return Next::kStop;
+  return step_physics(x, fault_now);
+}
 
-  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  sum.real_time_factor = sum.wall_time_s > 0 ? sum.sim_time_s / sum.wall_time_s : 0.0;
+void FlightLoop::run() {
+  for (long k = 0; k <= max_ticks_; ++k) {
+    if (tick(k) == Next::kStop) break;
+  }
+}
+
+void FlightLoop::finish() {
+  const RunMetrics& metrics = *metrics_;
+  sum_.final_distance_m = metrics.final_distance_m();
+  sum_.path_length_m = metrics.path_length_m();
+  sum_.min_clearance_m = metrics.min_clearance_m();
+  sum_.max_deviation_m = metrics.max_deviation_m();
+  sum_.apf_activations = metrics.apf_activations();
+  sum_.apf_active_s = metrics.apf_active_s();
+  sum_.returned_to_trajectory = metrics.returned_to_trajectory();
+  sum_.oscillation = metrics.oscillation();
+  sum_.approach_reversals = metrics.approach_reversals();
+  if (sum_.scans > 0) sum_.perception_ms_per_scan = 1e3 * perception_s_ / sum_.scans;
+  if (sensing_) out_->last_cloud = sensing_->last_scan().points_W_m;
+  sum_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
+  sum_.real_time_factor = sum_.wall_time_s > 0 ? sum_.sim_time_s / sum_.wall_time_s : 0.0;
+}
+
+}  // namespace
+
+Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunResult* out) {
+  *out = RunResult{};
+  FlightLoop loop(s, options, out);
+  if (Status st = loop.setup(); !st.ok()) return st;
+  loop.run();
+  loop.finish();
   return Status::Ok();
 }
 
