@@ -119,105 +119,116 @@ std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
   return r;
 }
 
+// scene.png's content: the world, the vehicle at five earlier poses and its
+// last, the planned (dashed) and flown lines, the last scan.
+render::SceneSpec scene_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series,
+                             const std::vector<Vec3>& planned, const std::vector<Eigen::Vector3f>& cloud) {
+  render::SceneSpec scene;
+  scene.world = s.world();
+  scene.title = title;
+  sim::VehicleModel vm;
+  if (sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
+  const size_t n = series.p_W_m.size();
+  if (n > 0) {
+    const size_t ghosts = 5;
+    for (size_t g = 0; g < ghosts; ++g) {
+      const size_t i = (n - 1) * g / ghosts;
+      scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m[i], series.rpy_rad[i]));
+    }
+    scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m.back(), series.rpy_rad.back()));
+  }
+  render::Polyline3 plan_line;
+  plan_line.points = planned;
+  plan_line.color = render::Rgba{0.15f, 0.35f, 0.95f, 1.f};
+  plan_line.dashed = true;
+  plan_line.label = "planned";
+  render::Polyline3 flown_line;
+  flown_line.points = series.p_W_m;
+  flown_line.color = render::Rgba{0.9f, 0.15f, 0.1f, 1.f};
+  flown_line.width_px = 4.f;
+  flown_line.label = "flown";
+  scene.lines = {plan_line, flown_line};
+  // The last scan without its ground rings (they would hide the scene).
+  const double ground_z = s.ground ? s.perception.ground_height_m : -1e300;
+  for (const auto& p : cloud) {
+    if (p.z() > ground_z) scene.points.push_back(p.cast<double>());
+  }
+  return scene;
+}
+
+render::XyPlotSpec xy_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series,
+                           const std::vector<Vec3>& planned) {
+  render::XyPlotSpec xy;
+  xy.title = title;
+  xy.world = s.world();
+  xy.planned = xy_of(planned);
+  xy.flown = xy_of(series.p_W_m);
+  xy.flown_active = series.active;
+  xy.start = s.uav.start_W_m.head<2>();
+  xy.goal = s.goal_W_m().head<2>();
+  for (size_t i = 0; i + 1 < s.mission.waypoints_W_m.size(); ++i) {
+    xy.waypoints.push_back(s.mission.waypoints_W_m[i].head<2>());
+  }
+  return xy;
+}
+
+render::ForcePlotSpec force_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series) {
+  render::ForcePlotSpec fp;
+  fp.title = title + " - total repulsive force";
+  fp.t_s = series.t_s;
+  for (const auto& f : series.f_t) {
+    fp.fx.push_back(f.x());
+    fp.fy.push_back(f.y());
+  }
+  fp.fmag = series.f_t_norm;
+  fp.active = series.active;
+  fp.f_threshold = s.apf.forces.f_threshold;
+  return fp;
+}
+
+// Writes dir/name through a temporary file (renamed when complete), so a
+// reader never sees half an image.
+template <class Write>
+bool write_image(const std::string& dir, const std::string& name, Write&& write, std::string* error) {
+  const std::string tmp = dir + "/" + name + ".tmp.png";
+  if (Status st = write(tmp); !st.ok()) {
+    *error = dir + "/" + name + ": " + st.message;
+    return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, dir + "/" + name, ec);
+  if (ec) *error = dir + "/" + name + ": rename failed: " + ec.message();
+  return !ec;
+}
+
 // Draws the three per-run images into dir from logged data.
 bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const std::string& method,
                      const std::string& status, const RunSeries& series, const std::vector<Vec3>& planned,
                      const std::vector<Eigen::Vector3f>& cloud, const RenderOptions& ro, std::string* error) {
   const std::string title = s.name + " - " + method + " - " + status;
-  const WorldGeometry world = s.world();
-  const std::string tmp_suffix = ".tmp.png";
-  auto commit = [&](const std::string& name) {
-    std::error_code ec;
-    fs::rename(dir + "/" + name + tmp_suffix, dir + "/" + name, ec);
-    if (ec) *error = dir + "/" + name + ": rename failed: " + ec.message();
-    return !ec;
-  };
-
-  // scene.png
-  {
-    render::SceneSpec scene;
-    scene.world = world;
-    scene.title = title;
-    sim::VehicleModel vm;
-    if (sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
-    const size_t n = series.p_W_m.size();
-    if (n > 0) {
-      const size_t ghosts = 5;
-      for (size_t g = 0; g < ghosts; ++g) {
-        const size_t i = (n - 1) * g / ghosts;
-        scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m[i], series.rpy_rad[i]));
-      }
-      scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m.back(), series.rpy_rad.back()));
-    }
-    render::Polyline3 plan_line;
-    plan_line.points = planned;
-    plan_line.color = render::Rgba{0.15f, 0.35f, 0.95f, 1.f};
-    plan_line.dashed = true;
-    plan_line.label = "planned";
-    render::Polyline3 flown_line;
-    flown_line.points = series.p_W_m;
-    flown_line.color = render::Rgba{0.9f, 0.15f, 0.1f, 1.f};
-    flown_line.width_px = 4.f;
-    flown_line.label = "flown";
-    scene.lines = {plan_line, flown_line};
-    // The last scan without its ground rings (they would hide the scene).
-    const double ground_z = s.ground ? s.perception.ground_height_m : -1e300;
-    for (const auto& p : cloud) {
-      if (p.z() > ground_z) scene.points.push_back(p.cast<double>());
-    }
-    render::SceneRenderOptions so;
-    so.width = ro.width;
-    so.height = ro.height;
-    render::Camera cam = render::auto_camera(scene, static_cast<double>(ro.width) / ro.height);
-    if (ro.camera_eye_W_m) {
-      cam.eye = *ro.camera_eye_W_m;
-      cam.target = *ro.camera_target_W_m;
-    }
-    if (Status st = render::write_scene_png(dir + "/scene.png" + tmp_suffix, scene, so, &cam); !st.ok()) {
-      *error = dir + "/scene.png: " + st.message;
-      return false;
-    }
-    if (!commit("scene.png")) return false;
+  const render::SceneSpec scene = scene_spec(s, title, series, planned, cloud);
+  render::SceneRenderOptions so;
+  so.width = ro.width;
+  so.height = ro.height;
+  render::Camera cam = render::auto_camera(scene, static_cast<double>(ro.width) / ro.height);
+  if (ro.camera_eye_W_m) {
+    cam.eye = *ro.camera_eye_W_m;
+    cam.target = *ro.camera_target_W_m;
   }
   render::PlotOptions po;
   po.width = ro.width;
   po.height = ro.height;
-  // xy.png
-  {
-    render::XyPlotSpec xy;
-    xy.title = title;
-    xy.world = world;
-    xy.planned = xy_of(planned);
-    xy.flown = xy_of(series.p_W_m);
-    xy.flown_active = series.active;
-    xy.start = s.uav.start_W_m.head<2>();
-    xy.goal = s.goal_W_m().head<2>();
-    for (size_t i = 0; i + 1 < s.mission.waypoints_W_m.size(); ++i) xy.waypoints.push_back(s.mission.waypoints_W_m[i].head<2>());
-    if (Status st = render::write_xy_plot_png(dir + "/xy.png" + tmp_suffix, xy, po); !st.ok()) {
-      *error = dir + "/xy.png: " + st.message;
-      return false;
-    }
-    if (!commit("xy.png")) return false;
-  }
-  // forces.png
-  {
-    render::ForcePlotSpec fp;
-    fp.title = title + " - total repulsive force";
-    fp.t_s = series.t_s;
-    for (const auto& f : series.f_t) {
-      fp.fx.push_back(f.x());
-      fp.fy.push_back(f.y());
-    }
-    fp.fmag = series.f_t_norm;
-    fp.active = series.active;
-    fp.f_threshold = s.apf.forces.f_threshold;
-    if (Status st = render::write_force_plot_png(dir + "/forces.png" + tmp_suffix, fp, po); !st.ok()) {
-      *error = dir + "/forces.png: " + st.message;
-      return false;
-    }
-    if (!commit("forces.png")) return false;
-  }
-  return true;
+  return write_image(
+             dir, "scene.png", [&](const std::string& f) { return render::write_scene_png(f, scene, so, &cam); },
+             error) &&
+         write_image(
+             dir, "xy.png",
+             [&](const std::string& f) { return render::write_xy_plot_png(f, xy_spec(s, title, series, planned), po); },
+             error) &&
+         write_image(
+             dir, "forces.png",
+             [&](const std::string& f) { return render::write_force_plot_png(f, force_spec(s, title, series), po); },
+             error);
 }
 
 std::vector<Vec3> planned_points(const scenario::Scenario& s) {
