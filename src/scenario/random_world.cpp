@@ -355,6 +355,81 @@ Status parse_random_world(const YAML::Node& node, const std::string& file, const
 
 // ---------------------------------------------------------------- generate
 
+namespace {
+
+// The maze's wall positions clear of the start and waypoints (their count
+// bounded first); the work of testing them is added to *work.
+Status maze_candidates(const RandomWorldSpec& spec, const std::vector<Vec2>& points, const std::string& where,
+                       std::vector<MazeEdge>* edges, double* work) {
+  const double nx = std::floor((spec.x_max_m - spec.x_min_m) / spec.cell_m + 1e-9);
+  const double ny = std::floor((spec.y_max_m - spec.y_min_m) / spec.cell_m + 1e-9);
+  if (nx * (ny + 1) + ny * (nx + 1) > kMaxMazeEdges) {
+    return Status::Error(Status::Code::kInvalidInput, where + ".cell: the maze grid would have more than " +
+                                                          fmt(kMaxMazeEdges) + " edges; use a larger cell or a smaller area");
+  }
+  *work += (nx * (ny + 1) + ny * (nx + 1)) * static_cast<double>(points.size());
+  for (const auto& e : maze_edges(spec)) {
+    if (clear_of(footprint_of(maze_wall(spec, e, 1.0).shape), points, spec.clear_radius_m)) edges->push_back(e);
+  }
+  if (edges->size() < static_cast<size_t>(spec.count)) {
+    return Status::Error(Status::Code::kInvalidInput,
+                         where + ".count: the maze grid (cell " + fmt(spec.cell_m) + " m over the area) has " +
+                             std::to_string(edges->size()) +
+                             " wall positions clear of the start and waypoints, fewer than " +
+                             std::to_string(spec.count));
+  }
+  return Status::Ok();
+}
+
+enum class Draw { kPlaced, kNotPlaced, kTooMuchWork };
+
+// One attempt's obstacles: count distinct maze walls (partial Fisher-Yates),
+// or count obstacles each drawn until clear of the start and waypoints.
+Draw draw_attempt(const RandomWorldSpec& spec, const std::vector<MazeEdge>& edges, const std::vector<Vec2>& points,
+                  std::mt19937_64& rng, std::vector<ObstacleSpec>* obs, std::vector<Footprint>* fps, double* work) {
+  static const char* kMixed[] = {"cylinder", "box", "sphere", "wall"};
+  if (spec.kind == "maze") {
+    std::vector<MazeEdge> e = edges;
+    for (int k = 0; k < spec.count; ++k) {
+      const size_t pick = static_cast<size_t>(k) + uniform_index(rng, e.size() - static_cast<size_t>(k));
+      std::swap(e[static_cast<size_t>(k)], e[pick]);
+      const double h = uniform(rng, spec.height_min_m, spec.height_max_m);
+      obs->push_back(maze_wall(spec, e[static_cast<size_t>(k)], h));
+      fps->push_back(footprint_of(obs->back().shape));
+    }
+    return Draw::kPlaced;
+  }
+  for (int k = 0; k < spec.count; ++k) {
+    bool placed = false;
+    for (int d = 0; d < kDrawsPerObstacle && !placed; ++d) {
+      *work += static_cast<double>(points.size());
+      if (*work > kMaxWork) return Draw::kTooMuchWork;
+      const std::string kind = spec.kind == "mixed" ? kMixed[uniform_index(rng, 4)] : spec.kind;
+      ObstacleSpec o = draw_obstacle(spec, kind, rng);
+      const Footprint f = footprint_of(o.shape);
+      if (!clear_of(f, points, spec.clear_radius_m)) continue;
+      obs->push_back(std::move(o));
+      fps->push_back(f);
+      placed = true;
+    }
+    if (!placed) return Draw::kNotPlaced;
+  }
+  return Draw::kPlaced;
+}
+
+// Adds the elementary tests of one path check to *work: the grid, the flood,
+// and each footprint's inflated cells.
+void add_path_check_work(const std::vector<Footprint>& fps, const PathCheck& check, double cells, double resolution_m,
+                         double* work) {
+  *work += 2.0 * cells;
+  for (const auto& f : fps) {
+    const double reach = (f.kind == Footprint::Kind::kCircle ? f.radius_m : f.half_m.norm()) + check.inflation_m;
+    *work += std::min(cells, std::pow(2.0 * reach / resolution_m + 1.0, 2));
+  }
+}
+
+}  // namespace
+
 Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldContext& ctx, const std::string& file,
                              const std::string& key, RandomWorldResult* out) {
   *out = RandomWorldResult{};
@@ -387,65 +462,21 @@ Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldConte
                                "all attempts); use fewer obstacles, waypoints or attempts, or a coarser resolution";
   std::vector<MazeEdge> edges;
   if (spec.kind == "maze") {
-    const double nx = std::floor((spec.x_max_m - spec.x_min_m) / spec.cell_m + 1e-9);
-    const double ny = std::floor((spec.y_max_m - spec.y_min_m) / spec.cell_m + 1e-9);
-    if (nx * (ny + 1) + ny * (nx + 1) > kMaxMazeEdges) {
-      return error(key + ".cell", "the maze grid would have more than " + fmt(kMaxMazeEdges) +
-                                      " edges; use a larger cell or a smaller area");
-    }
-    work += (nx * (ny + 1) + ny * (nx + 1)) * static_cast<double>(points.size());
-    for (const auto& e : maze_edges(spec)) {
-      if (clear_of(footprint_of(maze_wall(spec, e, 1.0).shape), points, spec.clear_radius_m)) edges.push_back(e);
-    }
-    if (edges.size() < static_cast<size_t>(spec.count)) {
-      return error(key + ".count", "the maze grid (cell " + fmt(spec.cell_m) + " m over the area) has " +
-                                       std::to_string(edges.size()) +
-                                       " wall positions clear of the start and waypoints, fewer than " +
-                                       std::to_string(spec.count));
-    }
+    if (Status st = maze_candidates(spec, points, file + ": " + key, &edges, &work); !st.ok()) return st;
   }
-  static const char* kMixed[] = {"cylinder", "box", "sphere", "wall"};
   int placement_failures = 0;
   std::string last_why;
   for (int attempt = 0; attempt < spec.max_attempts; ++attempt) {
     std::mt19937_64 rng = attempt_rng(seed, attempt);
     std::vector<ObstacleSpec> obs;
     std::vector<Footprint> fps = fixed;
-    bool placed = true;
-    if (spec.kind == "maze") {
-      std::vector<MazeEdge> e = edges;
-      for (int k = 0; k < spec.count; ++k) {  // partial Fisher-Yates: count distinct edges
-        const size_t pick = static_cast<size_t>(k) + uniform_index(rng, e.size() - static_cast<size_t>(k));
-        std::swap(e[static_cast<size_t>(k)], e[pick]);
-        const double h = uniform(rng, spec.height_min_m, spec.height_max_m);
-        obs.push_back(maze_wall(spec, e[static_cast<size_t>(k)], h));
-        fps.push_back(footprint_of(obs.back().shape));
-      }
-    } else {
-      for (int k = 0; k < spec.count && placed; ++k) {
-        placed = false;
-        for (int d = 0; d < kDrawsPerObstacle && !placed; ++d) {
-          work += static_cast<double>(points.size());
-          if (work > kMaxWork) return error(key, too_much);
-          const std::string kind = spec.kind == "mixed" ? kMixed[uniform_index(rng, 4)] : spec.kind;
-          ObstacleSpec o = draw_obstacle(spec, kind, rng);
-          const Footprint f = footprint_of(o.shape);
-          if (!clear_of(f, points, spec.clear_radius_m)) continue;
-          obs.push_back(std::move(o));
-          fps.push_back(f);
-          placed = true;
-        }
-      }
-    }
-    if (!placed) {
+    const Draw drawn = draw_attempt(spec, edges, points, rng, &obs, &fps, &work);
+    if (drawn == Draw::kTooMuchWork) return error(key, too_much);
+    if (drawn == Draw::kNotPlaced) {
       ++placement_failures;
       continue;
     }
-    work += 2.0 * cells;  // the grid and the flood
-    for (const auto& f : fps) {
-      const double reach = (f.kind == Footprint::Kind::kCircle ? f.radius_m : f.half_m.norm()) + check.inflation_m;
-      work += std::min(cells, std::pow(2.0 * reach / spec.resolution_m + 1.0, 2));
-    }
+    add_path_check_work(fps, check, cells, spec.resolution_m, &work);
     if (work > kMaxWork) return error(key, too_much);
     if (path_exists(fps, check, points, &last_why)) {
       out->obstacles = std::move(obs);

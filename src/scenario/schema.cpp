@@ -180,9 +180,7 @@ struct Builder {
   }
 };
 
-std::vector<KeySpec> build() {
-  Builder b;
-  b.section = "";
+void top_keys(Builder& b) {
   b.custom("name", "string", "", "(required)", "the scenario's name: a run directory name, no path separators, at most 128 bytes");
   b.text("description", "free text", FIELD(description));
   b.integer("seed", "", 0, 9007199254740992.0, "drives every random thing (sensor noise, world.random)", FIELD(seed));
@@ -192,8 +190,9 @@ std::vector<KeySpec> build() {
     k.kind = Kind::kOptionalNumber;
     k.default_doc = "3 T + 30";
   }
+}
 
-  b.section = "uav";
+void uav_keys(Builder& b) {
   b.custom("urdf", "file path", "", "assets/kopterworx/kopterworx.urdf", "the vehicle (URDF, needs a `lidar` link); relative to the scenario file");
   b.vec3("start", "m", -kMaxCoordinate_m, kMaxCoordinate_m, false, "start position; world frame x forward/east, y left/north, z up",
          FIELD(uav.start_W_m))
@@ -210,18 +209,21 @@ std::vector<KeySpec> build() {
            FIELD(uav.yaw_rate_max_radps));
   b.number("yaw_acc_max", "rad/s^2", 0.0, 1000.0, true, "the paper's psi_ddot_max (its value is not given)",
            FIELD(uav.yaw_acc_max_radps2));
+}
 
-  b.section = "mission";
+void mission_keys(Builder& b) {
   b.custom("waypoints", "list of [x, y, z]", "m", "(required)", "one or more, flown in order from start; the last is the goal");
   b.number("goal_tolerance", "m", 0.0, 100.0, true, "the run ends as reached_goal inside this distance",
            FIELD(mission.goal_tolerance_m));
+}
 
-  b.section = "world";
+void world_keys(Builder& b) {
   b.boolean("ground", "plane z = 0: collides, is seen, is removed before clustering", FIELD(ground));
   b.custom("obstacles", "list of shapes", "m, rad", "[]", "box, cylinder, sphere or mesh; see \"Scenario files\"");
   b.custom("random", "mapping", "", "none", "generated obstacles; see \"Randomized worlds\"");
+}
 
-  b.section = "sensor";
+void sensor_keys(Builder& b) {
   b.boolean("enabled", "false: fly blind (no scans, no APF)", FIELD(sensor.enabled));
   b.number("range_max", "m", 0.0, 1000.0, true, "maximum range", FIELD(sensor.range_max_m));
   b.number("fov_h_deg", "deg", 0.0, 360.0, true, "horizontal field of view, centred on the vehicle's forward axis",
@@ -232,8 +234,9 @@ std::vector<KeySpec> build() {
   b.number("azimuth_step_deg", "deg", 0.0, 360.0, true, "horizontal resolution", FIELD(sensor.azimuth_step_deg));
   b.number("rate_hz", "Hz", 0.0, 100.0, true, "scan rate; must divide sim.control_rate_hz", FIELD(sensor.rate_hz));
   b.number("noise_std", "m", 0.0, 10.0, false, "Gaussian range noise (seeded)", FIELD(sensor.noise_std_m));
+}
 
-  b.section = "apf";
+void apf_keys(Builder& b) {
   b.number("k_rt", "", 0.0, 1e9, false, "translational gain (Table I)", FIELD(apf.forces.k_rt));
   b.number("k_rr", "", 0.0, 1e9, false, "rotational gain (Table I; ignored by conventional and khatib)", FIELD(apf.forces.k_rr));
   b.number("d0", "m", 0.0, 1000.0, true, "influence distance (Table I)", FIELD(apf.forces.d0_m));
@@ -259,8 +262,9 @@ std::vector<KeySpec> build() {
            FIELD(apf.min_altitude_m));
   b.number("k_att", "(m/s)/m", 0.0, 1e6, false, "khatib only: attractive gain", FIELD(apf.k_att));
   b.number("att_max", "m/s", 0.0, 100.0, true, "khatib only: attractive saturation", FIELD(apf.att_max_mps));
+}
 
-  b.section = "perception";
+void perception_keys(Builder& b) {
   b.choice("backend", "clustering: fast, or pcl (the reference; same partition, ~250x slower)",
            CHOICE(perception.backend, backend_names));
   b.number("ground_height", "m", 0.0, 100.0, false, "returns below this height are ground and removed",
@@ -270,16 +274,18 @@ std::vector<KeySpec> build() {
             FIELD(perception.min_points));
   b.integer("max_points", "", 1, 100000000, "clusters with more points are dropped; at least min_points",
             FIELD(perception.max_points));
+}
 
-  b.section = "sim";
+void sim_keys(Builder& b) {
   b.number("physics_rate_hz", "Hz", 0.0, 100000.0, true, "Bullet step rate; an integer multiple of control_rate_hz",
            FIELD(sim.physics_rate_hz));
   b.number("control_rate_hz", "Hz", 0.0, 10000.0, true, "MPC, position loop, APF supervisor, log rate",
            FIELD(sim.control_rate_hz));
   b.choice("raycaster", "LiDAR back end: embree, or bullet (the reference; same hits within 1 cm)",
            CHOICE(sim.raycaster, raycaster_names));
+}
 
-  b.section = "mpc";
+void mpc_keys(Builder& b) {
   b.integer("horizon", "steps", 2, 200, "the first dt_first, the rest dt_rest", FIELD(mpc.horizon));
   b.number("dt_first", "s", 0.0, 1.0, true, "first step; must equal 1 / sim.control_rate_hz", FIELD(mpc.dt_first_s));
   b.number("dt_rest", "s", 0.0, 5.0, true, "the other steps", FIELD(mpc.dt_rest_s));
@@ -292,6 +298,28 @@ std::vector<KeySpec> build() {
       .alias = "r_snap";
   b.vec3("j_max", "m/s^3", 0.0, 1e4, true, "hard jerk limits", FIELD(mpc.j_max_mps3));
   b.vec3("s_max", "m/s^4", 0.0, 1e5, true, "hard snap limits", FIELD(mpc.s_max_mps4));
+}
+
+std::vector<KeySpec> build() {
+  Builder b;
+  b.section = "";
+  top_keys(b);
+  b.section = "uav";
+  uav_keys(b);
+  b.section = "mission";
+  mission_keys(b);
+  b.section = "world";
+  world_keys(b);
+  b.section = "sensor";
+  sensor_keys(b);
+  b.section = "apf";
+  apf_keys(b);
+  b.section = "perception";
+  perception_keys(b);
+  b.section = "sim";
+  sim_keys(b);
+  b.section = "mpc";
+  mpc_keys(b);
   return b.keys;
 }
 
