@@ -2,8 +2,10 @@
 // the clearance metric all agree on. Eigen only.
 #pragma once
 
+#include "core/motion.hpp"
 #include "core/types.hpp"
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@ struct TriangleMesh {
 
 // A rigid obstacle: one primitive or one mesh with its pose in the world.
 // Primitives are centred on their local origin; the cylinder axis is local z.
+// A moving obstacle's X_WS is its pose at the start (see pose_at).
 struct Shape {
   enum class Kind { kBox, kCylinder, kSphere, kMesh };
   Kind kind = Kind::kBox;
@@ -26,8 +29,19 @@ struct Shape {
   double height_m = 1.0;           // cylinder
   TriangleMesh mesh;               // mesh, in local frame, already scaled
   std::string source;              // mesh file, for messages and re-rendering
-  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // shape frame in world
+  Eigen::Isometry3d X_WS = Eigen::Isometry3d::Identity();  // shape frame in world (at the start)
+  ObstacleMotion motion;           // static unless set: then X_WS's translation is the start
 };
+
+// The shape's pose in the world at t_s: X_WS with its translation moved to
+// position_at(motion, X_WS.translation(), t_s); the rotation never changes.
+// Exactly X_WS for a shape that is not moving().
+inline Eigen::Isometry3d pose_at(const Shape& shape, double t_s) {
+  if (!shape.motion.moving()) return shape.X_WS;
+  Eigen::Isometry3d X = shape.X_WS;
+  X.translation() = position_at(shape.motion, shape.X_WS.translation(), t_s);
+  return X;
+}
 
 // The pose of a frame at xyz_m with roll-pitch-yaw rpy_rad (URDF/scenario
 // convention: R = Rz(yaw) Ry(pitch) Rx(roll)).
@@ -44,6 +58,12 @@ struct WorldGeometry {
   bool ground = true;  // plane z = 0
   std::vector<Shape> obstacles;
 };
+
+// True if any obstacle's motion is moving().
+inline bool has_moving_obstacles(const WorldGeometry& world) {
+  return std::any_of(world.obstacles.begin(), world.obstacles.end(),
+                     [](const Shape& s) { return s.motion.moving(); });
+}
 
 // An obstacle as perception reports it (one cluster of LiDAR points).
 struct PerceivedObstacle {

@@ -1,6 +1,7 @@
 #include "sim/bullet_geometry.hpp"
 
 #include <btBulletCollisionCommon.h>
+#include <btBulletDynamicsCommon.h>
 
 namespace apfsim::sim {
 
@@ -21,23 +22,88 @@ btTransform to_bt(const Eigen::Isometry3d& X) {
 
 }  // namespace
 
+void BulletStaticGeometry::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& X, int index) {
+  auto obj = std::make_unique<btCollisionObject>();
+  obj->setCollisionShape(shape.get());
+  obj->setWorldTransform(X);
+  obj->setUserIndex(index);
+  // Static: never tested against other static objects (the ground and a
+  // mesh resting on it would otherwise be a permanent contact pair).
+  obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+  world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
+                             btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  raw_objects_.push_back(obj.get());
+  shapes_.push_back(std::move(shape));
+  objects_.push_back(std::move(obj));
+}
+
+// Moving: a kinematic rigid body (a btRigidBody, so that a dynamics world
+// derives its velocity from the per-step poses and the solver pushes the
+// vehicle with it), tested against neither static nor kinematic objects.
+void BulletStaticGeometry::add_moving(std::unique_ptr<btCollisionShape> shape, const Shape& s, int index) {
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shape.get());
+  info.m_startWorldTransform = to_bt(pose_at(s, 0.0));
+  auto obj = std::make_unique<btRigidBody>(info);
+  obj->setUserIndex(index);
+  // Mass 0 made it static: kinematic instead.
+  obj->setCollisionFlags((obj->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT) |
+                         btCollisionObject::CF_KINEMATIC_OBJECT);
+  obj->setActivationState(DISABLE_DEACTIVATION);
+  world_->addCollisionObject(
+      obj.get(), btBroadphaseProxy::KinematicFilter,
+      btBroadphaseProxy::AllFilter ^ (btBroadphaseProxy::StaticFilter | btBroadphaseProxy::KinematicFilter));
+  Moving m;
+  m.object = obj.get();
+  m.pose_only.X_WS = s.X_WS;
+  m.pose_only.motion = s.motion;
+  moving_.push_back(std::move(m));
+  raw_objects_.push_back(obj.get());
+  shapes_.push_back(std::move(shape));
+  objects_.push_back(std::move(obj));
+}
+
+std::unique_ptr<btCollisionShape> BulletStaticGeometry::make_shape(const Shape& s) {
+  switch (s.kind) {
+    case Shape::Kind::kBox: {
+      const Vec3 h = 0.5 * s.box_size_m;
+      auto shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
+      shape->setMargin(0.0);
+      return shape;
+    }
+    case Shape::Kind::kCylinder: {
+      auto shape = std::make_unique<btCylinderShapeZ>(btVector3(s.radius_m, s.radius_m, 0.5 * s.height_m));
+      shape->setMargin(0.0);
+      return shape;
+    }
+    case Shape::Kind::kSphere:
+      return std::make_unique<btSphereShape>(s.radius_m);
+    case Shape::Kind::kMesh:
+      break;
+  }
+  auto data = std::make_unique<MeshData>();
+  data->vertices.reserve(s.mesh.vertices_m.size() * 3);
+  for (const auto& v : s.mesh.vertices_m) {
+    data->vertices.push_back(v.x());
+    data->vertices.push_back(v.y());
+    data->vertices.push_back(v.z());
+  }
+  data->indices.reserve(s.mesh.triangles.size() * 3);
+  for (const auto& t : s.mesh.triangles) {
+    data->indices.push_back(t.x());
+    data->indices.push_back(t.y());
+    data->indices.push_back(t.z());
+  }
+  data->array = std::make_unique<btTriangleIndexVertexArray>(
+      static_cast<int>(s.mesh.triangles.size()), data->indices.data(), 3 * sizeof(int),
+      static_cast<int>(s.mesh.vertices_m.size()), data->vertices.data(), 3 * sizeof(btScalar));
+  auto mesh_shape = std::make_unique<btBvhTriangleMeshShape>(data->array.get(), true);
+  mesh_shape->setMargin(0.0);
+  meshes_.push_back(std::move(data));
+  return mesh_shape;
+}
+
 BulletStaticGeometry::BulletStaticGeometry(const WorldGeometry& geometry, btCollisionWorld* world)
     : world_(world) {
-  auto add = [&](std::unique_ptr<btCollisionShape> shape, const btTransform& X, int index) {
-    auto obj = std::make_unique<btCollisionObject>();
-    obj->setCollisionShape(shape.get());
-    obj->setWorldTransform(X);
-    obj->setUserIndex(index);
-    // Static: never tested against other static objects (the ground and a
-    // mesh resting on it would otherwise be a permanent contact pair).
-    obj->setCollisionFlags(obj->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
-    world_->addCollisionObject(obj.get(), btBroadphaseProxy::StaticFilter,
-                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-    raw_objects_.push_back(obj.get());
-    shapes_.push_back(std::move(shape));
-    objects_.push_back(std::move(obj));
-  };
-
   if (geometry.ground) {
     // A thick box rather than btStaticPlaneShape: ray tests and contacts are
     // better conditioned, and 1 km covers any scenario.
@@ -46,55 +112,25 @@ BulletStaticGeometry::BulletStaticGeometry(const WorldGeometry& geometry, btColl
     btTransform X;
     X.setIdentity();
     X.setOrigin(btVector3(0, 0, -1));
-    add(std::move(ground), X, -1);
+    add_static(std::move(ground), X, -1);
   }
-
   for (size_t i = 0; i < geometry.obstacles.size(); ++i) {
     const Shape& s = geometry.obstacles[i];
-    std::unique_ptr<btCollisionShape> shape;
-    switch (s.kind) {
-      case Shape::Kind::kBox: {
-        const Vec3 h = 0.5 * s.box_size_m;
-        shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
-        shape->setMargin(0.0);
-        break;
-      }
-      case Shape::Kind::kCylinder: {
-        shape = std::make_unique<btCylinderShapeZ>(
-            btVector3(s.radius_m, s.radius_m, 0.5 * s.height_m));
-        shape->setMargin(0.0);
-        break;
-      }
-      case Shape::Kind::kSphere: {
-        shape = std::make_unique<btSphereShape>(s.radius_m);
-        break;
-      }
-      case Shape::Kind::kMesh: {
-        auto data = std::make_unique<MeshData>();
-        data->vertices.reserve(s.mesh.vertices_m.size() * 3);
-        for (const auto& v : s.mesh.vertices_m) {
-          data->vertices.push_back(v.x());
-          data->vertices.push_back(v.y());
-          data->vertices.push_back(v.z());
-        }
-        data->indices.reserve(s.mesh.triangles.size() * 3);
-        for (const auto& t : s.mesh.triangles) {
-          data->indices.push_back(t.x());
-          data->indices.push_back(t.y());
-          data->indices.push_back(t.z());
-        }
-        data->array = std::make_unique<btTriangleIndexVertexArray>(
-            static_cast<int>(s.mesh.triangles.size()), data->indices.data(), 3 * sizeof(int),
-            static_cast<int>(s.mesh.vertices_m.size()), data->vertices.data(),
-            3 * sizeof(btScalar));
-        auto mesh_shape = std::make_unique<btBvhTriangleMeshShape>(data->array.get(), true);
-        mesh_shape->setMargin(0.0);
-        shape = std::move(mesh_shape);
-        meshes_.push_back(std::move(data));
-        break;
-      }
+    if (s.motion.moving()) {
+      add_moving(make_shape(s), s, static_cast<int>(i));
+    } else {
+      add_static(make_shape(s), to_bt(s.X_WS), static_cast<int>(i));
     }
-    add(std::move(shape), to_bt(s.X_WS), static_cast<int>(i));
+  }
+}
+
+void BulletStaticGeometry::set_time(double t_s) {
+  for (const Moving& m : moving_) {
+    const Vec3 p_W_m = pose_at(m.pose_only, t_s).translation();
+    m.object->getWorldTransform().setOrigin(btVector3(static_cast<btScalar>(p_W_m.x()),
+                                                      static_cast<btScalar>(p_W_m.y()),
+                                                      static_cast<btScalar>(p_W_m.z())));
+    world_->updateSingleAabb(m.object);
   }
 }
 

@@ -75,10 +75,8 @@ double mesh_sd(const TriangleMesh& mesh, const Vec3& p) {
   return (crossings % 2 == 1) ? -d : d;
 }
 
-}  // namespace
-
-double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m) {
-  const Vec3 p = shape.X_WS.inverse() * p_W_m;
+// Signed distance from p_S (shape frame, m) to the shape's surface.
+double distance_in_shape_frame_m(const Shape& shape, const Vec3& p) {
   switch (shape.kind) {
     case Shape::Kind::kBox:
       return box_sd(p, 0.5 * shape.box_size_m);
@@ -92,11 +90,26 @@ double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m) {
   return std::numeric_limits<double>::infinity();
 }
 
+}  // namespace
+
+double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m) {
+  return distance_in_shape_frame_m(shape, shape.X_WS.inverse() * p_W_m);
+}
+
+double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m, double t_s) {
+  // pose_at is X_WS itself for a static shape: the same value as above.
+  return distance_in_shape_frame_m(shape, pose_at(shape, t_s).inverse() * p_W_m);
+}
+
 double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, int* index) {
+  return distance_to_obstacles_m(world, p_W_m, 0.0, index);
+}
+
+double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, double t_s, int* index) {
   double best = std::numeric_limits<double>::infinity();
   int best_i = -1;
   for (size_t i = 0; i < world.obstacles.size(); ++i) {
-    const double d = distance_to_shape_m(world.obstacles[i], p_W_m);
+    const double d = distance_to_shape_m(world.obstacles[i], p_W_m, t_s);
     if (d < best) {
       best = d;
       best_i = static_cast<int>(i);

@@ -9,12 +9,18 @@
 
 namespace apfsim::sim {
 
-// Signed distance from p_W to the surface of a shape (m). For meshes, the
-// distance is negative when the point is inside a closed mesh.
+// Signed distance from p_W to the surface of a shape (m) at its pose X_WS
+// (a moving shape at its start). For meshes, the distance is negative when
+// the point is inside a closed mesh.
 double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m);
+// The same with the shape at pose_at(shape, t_s) (s).
+double distance_to_shape_m(const Shape& shape, const Vec3& p_W_m, double t_s);
 
-// Minimum over all obstacles (ground excluded); +inf with no obstacles.
-// `index` (optional) receives the nearest obstacle index.
+// Minimum over all obstacles (ground excluded), each at its pose at t_s
+// (pose_at; static ones where they are); +inf with no obstacles. `index`
+// (optional) receives the nearest obstacle index (-1 with none).
+double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, double t_s, int* index = nullptr);
+// At t = 0.
 double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, int* index = nullptr);
 
 // Closest point on triangle (a, b, c) to p.

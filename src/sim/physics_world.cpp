@@ -110,6 +110,22 @@ void PhysicsWorld::reset(const Vec3& p_W_m, double yaw_rad) {
   std::fill(thrust_N_.begin(), thrust_N_.end(), hover_thrust_per_rotor_N());
   cmd_N_ = thrust_N_;
   time_s_ = 0.0;
+  reset_moving_obstacles();
+}
+
+void PhysicsWorld::reset_moving_obstacles() {
+  auto& statics = *impl_->statics;
+  if (!statics.has_moving()) return;
+  // Back to t = 0, at rest: the next step's velocity is taken from this pose.
+  statics.set_time(0.0);
+  for (btCollisionObject* obj : statics.objects()) {
+    if (!obj->isKinematicObject()) continue;
+    obj->setInterpolationWorldTransform(obj->getWorldTransform());
+    if (auto* body = btRigidBody::upcast(obj)) {
+      body->setLinearVelocity(btVector3(0, 0, 0));
+      body->setAngularVelocity(btVector3(0, 0, 0));
+    }
+  }
 }
 
 void PhysicsWorld::set_velocity(const Vec3& v_W_mps, const Vec3& w_B_radps) {
@@ -144,8 +160,12 @@ void PhysicsWorld::step() {
   const btVector3 v = body.getLinearVelocity();
   const Vec3& c = params_.linear_drag_Nspm;
   body.applyCentralForce(btVector3(-c.x() * v.x(), -c.y() * v.y(), -c.z() * v.z()));
+  // Moving obstacles at their closed-form pose at the time this step ends
+  // (Bullet derives their velocity over the step from the previous pose).
+  const double t_end_s = time_s_ + dt_s_;
+  impl_->statics->set_time(t_end_s);
   impl_->world.stepSimulation(dt_s_, 0, dt_s_);
-  time_s_ += dt_s_;
+  time_s_ = t_end_s;
 }
 
 VehicleState PhysicsWorld::state() const {

@@ -34,7 +34,8 @@ class PhysicsWorld {
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
 
-  // Vehicle at rest at p_W_m with yaw, level, rotors spinning at hover thrust.
+  // Vehicle at rest at p_W_m with yaw, level, rotors spinning at hover thrust;
+  // time 0, moving obstacles back at their pose at t = 0.
   void reset(const Vec3& p_W_m, double yaw_rad);
 
   // Overwrites the body's velocities (world-frame linear, body-frame
@@ -45,7 +46,10 @@ class PhysicsWorld {
   // Commanded thrust per rotor, N (clamped to [0, thrust_max]).
   void set_rotor_commands(const std::vector<double>& thrust_cmd_N);
 
-  // Advances one physics step of 1/rate_hz.
+  // Advances one physics step of 1/rate_hz. Moving obstacles (kinematic) are
+  // first placed at pose_at(shape, time_s() + dt_s()), the time the step ends
+  // at, so after the step every obstacle is exactly (in Bullet's float) at its
+  // closed-form pose at time_s().
   void step();
 
   VehicleState state() const;
@@ -54,13 +58,15 @@ class PhysicsWorld {
   double dt_s() const { return dt_s_; }
   double hover_thrust_per_rotor_N() const;
 
-  // Contact between the vehicle and anything, as of the last step.
+  // Contact between the vehicle and anything (static or moving obstacle,
+  // ground), as of the last step.
   ContactInfo contact() const;
   // Narrow-phase pairs Bullet keeps (diagnostics: static-static pairs must
   // never appear).
   int contact_manifolds() const;
 
-  // Static world for ray casting (the LiDAR's Bullet back end). The vehicle
+  // The world for ray casting (the LiDAR's Bullet back end): the obstacles as
+  // of the last step (moving ones at their pose at time_s()). The vehicle
   // body is in it too, on its own collision group: filter it out.
   const btCollisionWorld* collision_world() const;
   const btCollisionObject* vehicle_object() const;
@@ -68,6 +74,8 @@ class PhysicsWorld {
   static constexpr int kVehicleIndex = -100;
 
  private:
+  void reset_moving_obstacles();
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   VehicleParams params_;

@@ -1,6 +1,7 @@
 // Test-only third oracle: every ray against every shape of a WorldGeometry,
 // closed form in double (slab boxes, quadratic spheres/cylinders,
-// Moller-Trumbore triangles, plane z = 0 for the ground). Slow and simple.
+// Moller-Trumbore triangles, plane z = 0 for the ground), each shape at
+// pose_at(shape, t) for the time t last set. Slow and simple.
 #pragma once
 
 #include "core/geometry.hpp"
@@ -106,7 +107,7 @@ class BruteForceCaster final : public sim::RayCaster {
       }
       for (size_t k = 0; k < g_.obstacles.size(); ++k) {
         const Shape& s = g_.obstacles[k];
-        const Eigen::Isometry3d inv = s.X_WS.inverse();
+        const Eigen::Isometry3d inv = pose_at(s, t_s_).inverse();
         const Vec3 o = inv * o_W, d = inv.linear() * d_W;
         double t = brute::kInf;
         switch (s.kind) {
@@ -133,10 +134,13 @@ class BruteForceCaster final : public sim::RayCaster {
       }
     }
   }
+  // Every shape at pose_at(shape, t_s) from now on.
+  void set_time(double t_s) override { t_s_ = t_s; }
   const char* name() const override { return "brute-force"; }
 
  private:
   WorldGeometry g_;
+  double t_s_ = 0.0;
   std::vector<double> mesh_radius_;
 };
 

@@ -66,3 +66,33 @@ TEST(Clearance, NoObstaclesIsInfinite) {
   EXPECT_TRUE(std::isinf(sim::distance_to_obstacles_m(w, Vec3::Zero(), &idx)));
   EXPECT_EQ(idx, -1);
 }
+
+TEST(Clearance, MovingObstaclesAreMeasuredAtTheirPoseAtTheGivenTime) {
+  WorldGeometry w;
+  w.obstacles.push_back(box(Vec3(2, 2, 2), Vec3(0, 12, 1)));  // static: face y = 11, 11 m away
+  Shape s;
+  s.kind = Shape::Kind::kSphere;
+  s.radius_m = 1;
+  s.X_WS = Eigen::Isometry3d(Eigen::Translation3d(10, 0, 1));
+  s.motion.kind = ObstacleMotion::Kind::kVelocity;
+  s.motion.velocity_W_mps = Vec3(-2, 0, 0);
+  s.motion.start_time_s = 1.0;
+  w.obstacles.push_back(s);
+  const Vec3 p(0, 0, 1);
+  int idx = -5;
+  // t = 0 (either overload) and before start_time: the sphere at x = 10.
+  EXPECT_NEAR(sim::distance_to_obstacles_m(w, p, &idx), 9.0, 1e-12);
+  EXPECT_EQ(idx, 1);
+  EXPECT_NEAR(sim::distance_to_obstacles_m(w, p, 0.5, &idx), 9.0, 1e-12);
+  // t = 3: centre at x = 10 - 2 * 2 = 6, surface 5 m away.
+  EXPECT_NEAR(sim::distance_to_obstacles_m(w, p, 3.0, &idx), 5.0, 1e-12);
+  EXPECT_EQ(idx, 1);
+  EXPECT_NEAR(sim::distance_to_shape_m(s, p, 3.0), 5.0, 1e-12);
+  // t = 6: centre at x = 0: the point is 1 m inside it.
+  EXPECT_NEAR(sim::distance_to_obstacles_m(w, p, 6.0), -1.0, 1e-12);
+  EXPECT_NEAR(sim::distance_to_obstacles_m(w, p, 6.0, &idx), -1.0, 1e-12);
+  EXPECT_EQ(idx, 1);
+  // Static shapes: the time changes nothing, bit for bit.
+  EXPECT_EQ(sim::distance_to_shape_m(w.obstacles[0], Vec3(3, -2, 5), 123.0),
+            sim::distance_to_shape_m(w.obstacles[0], Vec3(3, -2, 5)));
+}

@@ -6,6 +6,7 @@ add_library(apfsim_lidar STATIC
   scan_pattern.cpp
   bullet_ray_caster.cpp
   embree_ray_caster.cpp
+  embree_analytic.cpp
   lidar.cpp
   pcd_writer.cpp)
 target_link_libraries(apfsim_lidar PUBLIC apfsim_sim_geometry PRIVATE PkgConfig::BULLET embree)

@@ -39,8 +39,16 @@ class BulletRayCaster final : public RayCaster {
 
   // `world` must outlive the caster. Each hit reports the object's user index
   // (BulletStaticGeometry: obstacle index, -1 ground).
+  //
+  // The caster does not own `world` and never moves its objects: moving
+  // obstacles are wherever the world's owner last placed them, i.e. at
+  // PhysicsWorld::time_s() after PhysicsWorld::step, or at t after
+  // BulletStaticGeometry::set_time(t) on a world built for ray casting only.
   explicit BulletRayCaster(const btCollisionWorld* world);
   BulletRayCaster(const btCollisionWorld* world, const Options& options);
+
+  // A no-op: the world's owner places the moving obstacles (see above).
+  void set_time(double /*t_s*/) override {}
 
   void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
             double range_max_m, RayHits* out) override;

@@ -9,6 +9,14 @@
 //    double precision in the shape frame (exact up to float output),
 //  - ground: one quad z = 0, |x|, |y| <= 1000 m (the top face of
 //    BulletStaticGeometry's ground box).
+//
+// Moving obstacles (Shape::motion.moving()) live in a second, dynamic scene
+// of the same representation, re-placed by set_time at their closed-form
+// pose (mesh and box vertices rewritten from the shape frame and the meshes'
+// BVHs refitted; sphere/cylinder centres and bounds moved). Every ray is cast
+// against the static scene and then against the moving one up to the static
+// hit. A world without moving obstacles has no second scene: casts and
+// set_time cost exactly what they did without motion.
 #pragma once
 
 #include "core/geometry.hpp"
@@ -36,6 +44,11 @@ class EmbreeRayCaster final : public RayCaster {
   void set_mode(Mode mode) { mode_ = mode; }
   Mode mode() const { return mode_; }
 
+  // Places the moving obstacles at their pose at t_s (s) (they are at t = 0
+  // after construction). Cost proportional to the moving geometry; nothing
+  // without moving obstacles or when t_s is the time already set. Does not
+  // throw (per-scan code).
+  void set_time(double t_s) override;
   void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
             double range_max_m, RayHits* out) override;
   const char* name() const override { return "embree"; }

@@ -30,6 +30,12 @@ class RayCaster {
   virtual void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
                     double range_max_m, RayHits* out) = 0;
 
+  // Casts after this see every obstacle at its pose at t_s (s, simulation
+  // time; pose_at in core/geometry.hpp). Static worlds: nothing to do. A
+  // caster whose geometry another object owns may leave the placing to that
+  // owner (see BulletRayCaster).
+  virtual void set_time(double t_s) = 0;
+
   virtual const char* name() const = 0;
 };
 
