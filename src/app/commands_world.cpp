@@ -50,7 +50,7 @@ int cmd_scan(const ScanArgs& a) {
   std::unique_ptr<Sensing> sensing;
   if (Status st = Sensing::create(blind, nullptr, &sensing); !st.ok()) return bad_input(s.path + ": " + st.message);
   const Mat3 R = Eigen::AngleAxisd(a.yaw, Vec3::UnitZ()).toRotationMatrix();
-  const auto& obstacles = sensing->scan(at, R);
+  const auto& obstacles = sensing->scan(at, R, 0.0);  // the world at t = 0
   const sim::LidarScan& scan = sensing->last_scan();
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim scan: --out " + err);

@@ -177,6 +177,8 @@ class FlightLoop {
   int substeps_ = 1;
   int scan_every_ = 0;
   long max_ticks_ = 0;
+  bool moving_ = false;          // the world has moving obstacles: obstacles.csv
+  long obstacle_log_every_ = 10;  // ticks between obstacles.csv rows (10 Hz)
   double perception_s_ = 0.0;
   bool fault_pending_ = false;
   const Mat3 R_BS_ = Mat3::Identity();  // lidar link axes = body axes
@@ -252,6 +254,8 @@ Status FlightLoop::setup() {
   scan_every_ = sensing_ ? static_cast<int>(std::lround(s_.sim.control_rate_hz / s_.sensor.rate_hz)) : 0;
   max_ticks_ = static_cast<long>(std::ceil(out_->resolved_time_limit_s / dt_c_));
   metrics_.emplace(metrics_config());
+  moving_ = has_moving_obstacles(world_);
+  obstacle_log_every_ = std::max<long>(1, std::lround(s_.sim.control_rate_hz / kObstacleLogRate_hz));
   out_->log.reserve(static_cast<size_t>(std::min<long>(max_ticks_ + 1, 2'000'000)));
   sum_.status = RunStatus::kTimeout;
   fault_pending_ = options_.fault.kind != Fault::kNone;
@@ -263,7 +267,7 @@ void FlightLoop::perceive(long k, double t, const VehicleState& x) {
   const auto t0 = std::chrono::steady_clock::now();
   const Mat3 R_WB = x.q_WB.toRotationMatrix();
   const Vec3 p_lidar = x.p_W_m + R_WB * vehicle_.params.p_B_lidar_m;
-  obstacles_ = sensing_->scan(p_lidar, R_WB * R_BS_);
+  obstacles_ = sensing_->scan(p_lidar, R_WB * R_BS_, t);
   perception_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (options_.on_cloud) options_.on_cloud(sum_.scans, t, sensing_->last_scan().points_W_m);
   ++sum_.scans;
@@ -307,7 +311,7 @@ void FlightLoop::log_tick(long k, double t, const VehicleState& x, const Traject
   row->p_W_m = x.p_W_m;
   row->v_W_mps = x.v_W_mps;
   row->rpy_rad = rpy_of(x.q_WB);
-  row->clearance_m = world_.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world_, x.p_W_m);
+  row->clearance_m = world_.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world_, x.p_W_m, t);
   MetricSample ms;
   ms.t_s = t;
   ms.p_W_m = x.p_W_m;
@@ -320,6 +324,12 @@ void FlightLoop::log_tick(long k, double t, const VehicleState& x, const Traject
     X.linear() = x.q_WB.toRotationMatrix();
     X.translation() = x.p_W_m;
     out_->pose_history.push_back(X);
+  }
+  if (moving_ && k % obstacle_log_every_ == 0) {
+    for (size_t i = 0; i < world_.obstacles.size(); ++i) {
+      if (!world_.obstacles[i].motion.moving()) continue;
+      out_->obstacle_log.push_back({t, static_cast<int>(i), pose_at(world_.obstacles[i], t).translation()});
+    }
   }
   out_->log.push_back(*row);
   sum_.sim_time_s = t;

@@ -61,6 +61,15 @@ struct RunSummary {
   double approach_reversals = 0;
 };
 
+// One row of obstacles.csv: a moving obstacle's position (its xyz: the
+// centre of a primitive, a mesh's origin) at t_s.
+struct ObstacleSample {
+  double t_s = 0;
+  int obstacle = 0;  // index in the resolved world.obstacles
+  Vec3 p_W_m = Vec3::Zero();
+};
+constexpr double kObstacleLogRate_hz = 10.0;
+
 struct RunResult {
   RunSummary summary;
   std::vector<LogRow> log;
@@ -68,6 +77,7 @@ struct RunResult {
   std::vector<TrajectoryPoint> planned_samples;       // 100 Hz
   std::vector<Eigen::Isometry3d> pose_history;        // 1 Hz, for renders
   std::vector<Eigen::Vector3f> last_cloud;            // last LiDAR scan (world)
+  std::vector<ObstacleSample> obstacle_log;           // 10 Hz, moving obstacles only
   double resolved_time_limit_s = 0;
 };
 
@@ -101,6 +111,8 @@ Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunRes
 
 std::string log_csv_header();
 std::string log_csv_row(const LogRow& r);
+// obstacles.csv: header t_s,obstacle,x_m,y_m,z_m, one row per sample.
+std::string obstacles_csv(const std::vector<ObstacleSample>& rows);
 // summary.json: app/summary_json.hpp.
 
 }  // namespace apfsim::app

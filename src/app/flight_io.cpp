@@ -1,6 +1,8 @@
 // Log rows (log.csv).
 #include "app/flight.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +30,14 @@ void put3(std::string* s, const Vec3& v) {
   put(s, v.z());
 }
 }  // namespace
+
+std::string obstacles_csv(const std::vector<ObstacleSample>& rows) {
+  std::string csv = "t_s,obstacle,x_m,y_m,z_m\n";
+  for (const ObstacleSample& o : rows) {
+    csv += fmt::format("{:.2f},{},{:.10g},{:.10g},{:.10g}\n", o.t_s, o.obstacle, o.p_W_m.x(), o.p_W_m.y(), o.p_W_m.z());
+  }
+  return csv;
+}
 
 std::string log_csv_row(const LogRow& r) {
   std::string s;

@@ -266,6 +266,9 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
   for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);
   if (!r.log.empty() && (r.log.size() - 1) % stride != 0) csv += log_csv_row(r.log.back());
   if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
+  if (!r.obstacle_log.empty() && !write_file_atomic(dir + "/obstacles.csv", obstacles_csv(r.obstacle_log), error)) {
+    return false;
+  }
   if (render.enabled) {
     std::vector<Vec3> planned;
     for (size_t i = 0; i < r.planned_samples.size(); i += 10) planned.push_back(r.planned_samples[i].p_W_m);

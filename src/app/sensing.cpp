@@ -38,7 +38,8 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
   return Status::Ok();
 }
 
-const std::vector<PerceivedObstacle>& Sensing::scan(const Vec3& p_W_m, const Mat3& R_WS) {
+const std::vector<PerceivedObstacle>& Sensing::scan(const Vec3& p_W_m, const Mat3& R_WS, double t_s) {
+  lidar_->caster().set_time(t_s);
   lidar_->scan(p_W_m, R_WS, &rng_, &scan_);
   obstacles_ = perception::cluster(scan_.points_W_m, p_W_m, clustering_, backend_);
   return obstacles_;

@@ -23,8 +23,9 @@ class Sensing {
   static Status create(const scenario::Scenario& s, const sim::PhysicsWorld* physics,
                        std::unique_ptr<Sensing>* out);
 
-  // One scan from the sensor at p_W_m with attitude R_WS, then clustering.
-  const std::vector<PerceivedObstacle>& scan(const Vec3& p_W_m, const Mat3& R_WS);
+  // One scan from the sensor at p_W_m with attitude R_WS, against the
+  // obstacles' poses at t_s (moving obstacles), then clustering.
+  const std::vector<PerceivedObstacle>& scan(const Vec3& p_W_m, const Mat3& R_WS, double t_s);
 
   const sim::LidarScan& last_scan() const { return scan_; }
   const std::vector<PerceivedObstacle>& obstacles() const { return obstacles_; }

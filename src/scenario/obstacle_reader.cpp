@@ -27,6 +27,15 @@ std::string file_kind_problem(const std::string& p, const std::string& expected)
   return "";
 }
 
+const char* motion_mode_name(ObstacleMotion::Mode m) {
+  switch (m) {
+    case ObstacleMotion::Mode::kOnce: return "once";
+    case ObstacleMotion::Mode::kLoop: return "loop";
+    case ObstacleMotion::Mode::kPingpong: return "pingpong";
+  }
+  return "?";
+}
+
 std::string shape_name(const Shape& s) {
   switch (s.kind) {
     case Shape::Kind::kBox: return "box";
@@ -42,6 +51,48 @@ namespace {
 // Meshes already loaded by this load_scenario call (path, scale): a world
 // that lists one mesh many times (or aliases it) reads it once.
 using MeshCache = std::map<std::pair<std::string, double>, TriangleMesh>;
+
+constexpr double kMaxObstacleSpeed_mps = 100.0;
+constexpr size_t kMaxMotionPoints = 10000;
+
+// An obstacle's `motion` (core/motion.hpp), absent: static. Either
+// {velocity: [vx, vy, vz]} or {path: [[x, y, z], ...], speed: S, mode:
+// once | loop | pingpong}, with an optional start_time.
+ObstacleMotion read_motion(Section& shape) {
+  ObstacleMotion m;
+  if (!shape.has("motion")) return m;
+  Section ms = shape.section("motion");
+  const bool velocity = ms.has("velocity"), path = ms.has("path");
+  if (velocity && path) ms.fail(ms.path(), "has both velocity and path; give one");
+  if (!velocity && !path) {
+    ms.fail(ms.path(), "expected velocity: [vx, vy, vz], or path: [[x, y, z], ...] with speed");
+  }
+  m.start_time_s = ms.number("start_time", 0.0, 0.0, 1e6);
+  if (velocity) {
+    m.kind = ObstacleMotion::Kind::kVelocity;
+    m.velocity_W_mps = ms.vec3("velocity", Vec3::Zero(), -kMaxObstacleSpeed_mps, kMaxObstacleSpeed_mps);
+    for (const char* k : {"speed", "mode"}) {
+      if (ms.has(k)) ms.fail(ms.key(k), "belongs to a path motion, not a velocity");
+    }
+  } else {
+    m.kind = ObstacleMotion::Kind::kPath;
+    const YAML::Node pts = ms.raw("path");
+    const std::string key = ms.key("path");
+    if (!pts.IsSequence()) ms.fail(key, "expected a list of [x, y, z] points" + got(pts));
+    if (pts.size() == 0) ms.fail(key, "needs at least one point after the obstacle's xyz");
+    if (pts.size() > kMaxMotionPoints) ms.fail(key, "more than " + std::to_string(kMaxMotionPoints) + " points");
+    for (size_t i = 0; i < pts.size(); ++i) {
+      m.path_W_m.push_back(
+          ms.check_vec3(key + "[" + std::to_string(i) + "]", pts[i], -kMaxCoordinate_m, kMaxCoordinate_m, false));
+    }
+    m.speed_mps = ms.number("speed", 0.0, 0.0, kMaxObstacleSpeed_mps, true, true);
+    const std::string mode = ms.choice("mode", "once", {"once", "loop", "pingpong"});
+    m.mode = mode == "loop" ? ObstacleMotion::Mode::kLoop
+                            : mode == "pingpong" ? ObstacleMotion::Mode::kPingpong : ObstacleMotion::Mode::kOnce;
+  }
+  ms.finish();
+  return m;
+}
 
 ObstacleSpec read_obstacle(Section& item, const std::string& dir, MeshCache* meshes) {
   static const std::vector<std::string> kinds = {"box", "cylinder", "sphere", "mesh"};
@@ -60,6 +111,7 @@ ObstacleSpec read_obstacle(Section& item, const std::string& dir, MeshCache* mes
   const Vec3 xyz = s.vec3("xyz", Vec3::Zero(), -kMaxCoordinate_m, kMaxCoordinate_m, false, true);
   o.rpy_rad = s.vec3("rpy", Vec3::Zero(), -4 * kPi, 4 * kPi);
   o.shape.X_WS = pose_from_xyz_rpy(xyz, o.rpy_rad);
+  o.shape.motion = read_motion(s);
   if (kind == "box") {
     o.shape.kind = Shape::Kind::kBox;
     o.shape.box_size_m = s.vec3("size", Vec3::Ones(), 0.0, 1e4, true, true);

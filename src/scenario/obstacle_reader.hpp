@@ -23,6 +23,9 @@ std::string resolve(const std::string& dir, const std::string& p);
 // reports it in its own words.
 std::string file_kind_problem(const std::string& p, const std::string& expected);
 
+// "once", "loop" or "pingpong": a path motion's mode in a file.
+const char* motion_mode_name(ObstacleMotion::Mode m);
+
 // "box", "cylinder", "sphere" or "mesh": the item's key in a file.
 std::string shape_name(const Shape& s);
 

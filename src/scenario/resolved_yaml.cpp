@@ -46,6 +46,24 @@ void emit_keys(YAML::Emitter& e, const Scenario& s, const std::string& section) 
   }
 }
 
+// An obstacle's motion as the loader reads it; nothing for a static one.
+void emit_motion(YAML::Emitter& e, const ObstacleMotion& m) {
+  if (m.kind == ObstacleMotion::Kind::kStatic) return;
+  e << YAML::Key << "motion" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  if (m.kind == ObstacleMotion::Kind::kVelocity) {
+    e << YAML::Key << "velocity" << YAML::Value;
+    emit_vec(e, m.velocity_W_mps);
+  } else {
+    e << YAML::Key << "path" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const Vec3& p : m.path_W_m) emit_vec(e, p);
+    e << YAML::EndSeq;
+    e << YAML::Key << "speed" << YAML::Value << m.speed_mps;
+    e << YAML::Key << "mode" << YAML::Value << detail::motion_mode_name(m.mode);
+  }
+  e << YAML::Key << "start_time" << YAML::Value << m.start_time_s;
+  e << YAML::EndMap;
+}
+
 void emit_obstacles(YAML::Emitter& e, const Scenario& s) {
   e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
   for (const auto& o : s.obstacles) {
@@ -72,6 +90,7 @@ void emit_obstacles(YAML::Emitter& e, const Scenario& s) {
     emit_vec(e, xyz);
     e << YAML::Key << "rpy" << YAML::Value;
     emit_vec(e, o.rpy_rad);
+    emit_motion(e, o.shape.motion);
     e << YAML::EndMap << YAML::EndMap;
   }
   e << YAML::EndSeq;

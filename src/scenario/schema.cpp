@@ -219,7 +219,7 @@ void mission_keys(Builder& b) {
 
 void world_keys(Builder& b) {
   b.boolean("ground", "plane z = 0: collides, is seen, is removed before clustering", FIELD(ground));
-  b.custom("obstacles", "list of shapes", "m, rad", "[]", "box, cylinder, sphere or mesh; see \"Scenario files\"");
+  b.custom("obstacles", "list of shapes", "m, rad", "[]", "box, cylinder, sphere or mesh, each optionally with `motion`; see \"Scenario files\"");
   b.custom("random", "mapping", "", "none", "generated obstacles; see \"Randomized worlds\"");
 }
 

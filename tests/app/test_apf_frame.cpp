@@ -42,7 +42,7 @@ Seen forces_before_wall(double x_face_m, double k_rr) {
   EXPECT_TRUE(app::Sensing::create(s, nullptr, &sensing).ok());
   const Vec3 p_com = s.uav.start_W_m;
   const Vec3 p_sensor = p_com + vehicle.params.p_B_lidar_m;  // level: R_WB = I
-  const auto& obstacles = sensing->scan(p_sensor, Mat3::Identity());
+  const auto& obstacles = sensing->scan(p_sensor, Mat3::Identity(), 0.0);
   EXPECT_GE(obstacles.size(), 1u);
   planning::ApfParams p;
   p.k_rr = k_rr;

@@ -1,4 +1,4 @@
-add_executable(scenario_tests test_scenario.cpp test_schema.cpp test_rotors.cpp)
+add_executable(scenario_tests test_scenario.cpp test_schema.cpp test_rotors.cpp test_motion_keys.cpp)
 target_link_libraries(scenario_tests PRIVATE apfsim_scenario apfsim_sim yaml-cpp GTest::gtest_main)
 target_compile_definitions(scenario_tests PRIVATE APFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(scenario_tests PRIVATE ${APFSIM_WARNINGS})

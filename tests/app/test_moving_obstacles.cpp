@@ -1,0 +1,71 @@
+// Moving obstacles in the loop (issue #13): the physics, the LiDAR, the
+// clearance metric and obstacles.csv all see the obstacle at its
+// closed-form pose. Paired: flown blind the crossing pole is hit, with the
+// sensor and the modified APF it is avoided.
+#include "sim/clearance.hpp"
+#include "test_util.hpp"
+
+#include <cmath>
+
+using namespace apfsim;
+
+namespace {
+
+scenario::Scenario crossing(const std::vector<scenario::Override>& ov = {}) {
+  return test::load("scenarios/moving_crossing.yaml", ov);
+}
+
+}  // namespace
+
+TEST(MovingObstacles, CrossingPoleFlownBlindShouldCrash) {
+  const auto r = test::fly(crossing({{"sensor.enabled", "false"}}), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, app::RunStatus::kCollision);
+  EXPECT_EQ(r.summary.collision_obstacle, 0);
+  // Where the planned vehicle meets the pole: x about 20 m, t about 10-12 s.
+  EXPECT_NEAR(r.log.back().p_W_m.x(), 19.0, 1.5);
+  EXPECT_GT(r.summary.sim_time_s, 9.0);
+  EXPECT_LT(r.summary.sim_time_s, 12.0);
+}
+
+TEST(MovingObstacles, CrossingPoleWithModifiedApfShouldAvoid) {
+  const auto r = test::fly(crossing(), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal);
+  ASSERT_TRUE(r.summary.min_clearance_m.has_value());
+  EXPECT_GT(*r.summary.min_clearance_m, 1.0);
+  EXPECT_GT(r.summary.apf_activations, 0);
+}
+
+// The static pole where the moving one starts is never in the way: the
+// clearance the run reports is measured to the pole where it is at each tick.
+TEST(MovingObstacles, ClearanceIsMeasuredToThePoleWhereItIsAtEachTick) {
+  const auto s = crossing({{"sensor.enabled", "false"}});
+  const auto r = test::fly(s, app::Method::kModified);
+  const WorldGeometry w = s.world();
+  ASSERT_GT(r.log.size(), 500u);
+  for (size_t i = 0; i < r.log.size(); i += 97) {
+    const app::LogRow& row = r.log[i];
+    // The pole's axis at t: (20, -6 + 0.5 t); the vehicle is within its height.
+    const Vec2 axis(20.0, -6.0 + 0.5 * row.t_s);
+    const double expected = (row.p_W_m.head<2>() - axis).norm() - 1.0;
+    EXPECT_NEAR(row.clearance_m, expected, 1e-4) << "t = " << row.t_s;  // log rows hold the double
+    EXPECT_NEAR(row.clearance_m, sim::distance_to_obstacles_m(w, row.p_W_m, row.t_s), 1e-12);
+  }
+}
+
+TEST(MovingObstacles, ObstacleLogIsTenHertzAtTheClosedFormPosition) {
+  const auto r = test::fly(crossing({{"sensor.enabled", "false"}}), app::Method::kModified);
+  ASSERT_GT(r.obstacle_log.size(), 50u);
+  for (size_t i = 0; i < r.obstacle_log.size(); ++i) {
+    const app::ObstacleSample& o = r.obstacle_log[i];
+    EXPECT_NEAR(o.t_s, 0.1 * static_cast<double>(i), 1e-9);
+    EXPECT_EQ(o.obstacle, 0);
+    EXPECT_EQ(o.p_W_m, Vec3(20.0, -6.0 + 0.5 * o.t_s, 4.0)) << o.t_s;
+  }
+  const std::string csv = app::obstacles_csv(r.obstacle_log);
+  EXPECT_EQ(csv.substr(0, csv.find('\n', 30) + 1), "t_s,obstacle,x_m,y_m,z_m\n0.00,0,20,-6,4\n");
+}
+
+TEST(MovingObstacles, StaticWorldWritesNoObstacleLog) {
+  const auto r = test::fly(test::load("tests/app/scenarios/free_3d.yaml"), app::Method::kModified);
+  EXPECT_TRUE(r.obstacle_log.empty());
+}

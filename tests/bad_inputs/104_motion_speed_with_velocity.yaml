@@ -1,0 +1,10 @@
+name: bad_input
+uav:
+  start: [0, 0, 2]
+  v_max: [2.0, 2.0, 1.0]
+  a_max: [1.0, 1.0, 0.5]
+mission:
+  waypoints: [[30, 0, 2]]
+world:
+  obstacles:
+    - sphere: {radius: 1, xyz: [15, 5, 2], motion: {velocity: [0, 1, 0], speed: 2}}
