@@ -3,9 +3,12 @@
 #include "app/summary_json.hpp"
 
 #include "app/files.hpp"
+#include "app/moving_view.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
 #include "sim/vehicle_model.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -124,7 +127,10 @@ std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
 render::SceneSpec scene_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series,
                              const std::vector<Vec3>& planned, const std::vector<Eigen::Vector3f>& cloud) {
   render::SceneSpec scene;
-  scene.world = s.world();
+  const WorldGeometry world = s.world();
+  const bool moving = has_moving_obstacles(world);
+  const double t_end_s = series.t_s.empty() ? 0.0 : series.t_s.back();
+  scene.world = moving ? world_at_time(world, t_end_s) : world;  // moving obstacles at their final pose
   scene.title = title;
   sim::VehicleModel vm;
   if (sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vm).ok()) scene.vehicle_mesh = vm.visual_mesh;
@@ -148,6 +154,14 @@ render::SceneSpec scene_spec(const scenario::Scenario& s, const std::string& tit
   flown_line.width_px = 4.f;
   flown_line.label = "flown";
   scene.lines = {plan_line, flown_line};
+  for (auto& track : obstacle_tracks(world, t_end_s)) {
+    render::Polyline3 l;
+    l.points = std::move(track);
+    l.color = render::Rgba{0.35f, 0.36f, 0.42f, 1.f};
+    l.width_px = 2.5f;
+    l.label = "obstacle track";
+    scene.lines.push_back(std::move(l));
+  }
   // The last scan without its ground rings (they would hide the scene).
   const double ground_z = s.ground ? s.perception.ground_height_m : -1e300;
   for (const auto& p : cloud) {
@@ -161,6 +175,21 @@ render::XyPlotSpec xy_spec(const scenario::Scenario& s, const std::string& title
   render::XyPlotSpec xy;
   xy.title = title;
   xy.world = s.world();
+  if (has_moving_obstacles(xy.world) && !series.t_s.empty()) {
+    // Moving obstacles: where they passed, faintly; their footprint at the
+    // moment of the run's minimum clearance, and the vehicle then.
+    const WorldGeometry world = xy.world;
+    xy.swept = swept_obstacles(world, series.t_s.back());
+    if (const auto m = min_clearance_moment(world, series.t_s, series.p_W_m)) {
+      xy.world = world_at_time(world, m->t_s);
+      xy.obstacle_label = "obstacle (moving ones at min clearance)";
+      render::XyMarker marker;
+      marker.p = series.p_W_m[m->index].head<2>();
+      marker.color = render::Rgba{0.55f, 0.1f, 0.75f, 1.f};
+      marker.label = fmt::format("vehicle at min clearance ({:.2f} m, t = {:.1f} s)", m->clearance_m, m->t_s);
+      xy.markers.push_back(marker);
+    }
+  }
   xy.planned = xy_of(planned);
   xy.flown = xy_of(series.p_W_m);
   xy.flown_active = series.active;
@@ -287,6 +316,8 @@ bool write_compare_image(const std::string& dir, const scenario::Scenario& s, co
   render::ComparePlotSpec cp;
   cp.title = s.name + " - modified vs conventional APF";
   cp.world = s.world();
+  const bool moving = has_moving_obstacles(cp.world);
+  double t_end_s = 0.0;
   cp.planned = xy_of(planned_points(s));
   cp.start = s.uav.start_W_m.head<2>();
   cp.goal = s.goal_W_m().head<2>();
@@ -298,6 +329,11 @@ bool write_compare_image(const std::string& dir, const scenario::Scenario& s, co
     path.points = xy_of(series.p_W_m);
     path.active = series.active;
     cp.paths.push_back(path);
+    if (!series.t_s.empty()) t_end_s = std::max(t_end_s, series.t_s.back());
+  }
+  if (moving) {
+    cp.swept = swept_obstacles(cp.world, t_end_s);
+    cp.obstacle_label = "obstacle (moving ones at t = 0)";
   }
   render::PlotOptions po;
   po.width = ro.width;

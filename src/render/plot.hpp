@@ -44,6 +44,11 @@ struct XyMarker {
 struct XyPlotSpec {
   std::string title;  // e.g. "s1_wall — modified — reached_goal"
   WorldGeometry world;  // obstacle footprints; ground ignored
+  // Footprints filled faintly under everything else, e.g. every place a
+  // moving obstacle passed (its swept area); ground ignored.
+  WorldGeometry swept;
+  std::string obstacle_label = "obstacle";
+  std::string swept_label = "swept by a moving obstacle";
   std::vector<Vec2> planned;             // dashed
   std::vector<Vec2> flown;               // solid
   std::vector<std::uint8_t> flown_active;  // per flown sample; segment i->i+1 highlighted if [i] != 0
@@ -69,6 +74,9 @@ struct XyPath {
 struct ComparePlotSpec {
   std::string title;
   WorldGeometry world;
+  WorldGeometry swept;  // as XyPlotSpec::swept
+  std::string obstacle_label = "obstacle";
+  std::string swept_label = "swept by a moving obstacle";
   std::vector<Vec2> planned;
   std::vector<XyPath> paths;  // e.g. "modified", "conventional"
   Vec2 start = Vec2::Zero();

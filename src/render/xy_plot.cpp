@@ -35,6 +35,8 @@ struct XyLayer {
 struct XyScene {
   std::string title;
   const WorldGeometry* world = nullptr;
+  const WorldGeometry* swept = nullptr;  // may be null
+  std::string obstacle_label = "obstacle", swept_label;
   std::vector<XyLayer> layers;
   std::vector<LegendEntry> legend;  // path entries (obstacles/start/goal added later)
   Vec2 start = Vec2::Zero(), goal = Vec2::Zero();
@@ -59,6 +61,7 @@ struct Axes {
 
 const Rgba kObstacleFill{0.66f, 0.67f, 0.71f, 1.f};
 const Rgba kObstacleEdge{0.33f, 0.34f, 0.40f, 1.f};
+const Rgba kSwept{0.66f, 0.67f, 0.71f, 0.32f};
 const Rgba kPlanned{0.15f, 0.15f, 0.17f, 1.f};
 const Rgba kFlown{0.10f, 0.36f, 0.82f, 1.f};
 const Rgba kActive{0.90f, 0.22f, 0.08f, 1.f};
@@ -141,6 +144,17 @@ void append_polygon_path(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2
   cairo_close_path(cr);
 }
 
+// The swept footprints as one faint fill (non-zero winding: their union,
+// uniformly translucent).
+void draw_swept(cairo_t* cr, const PlotFrame& f, const Polygons& swept) {
+  if (swept.empty()) return;
+  cairo_new_path(cr);
+  for (const auto& poly : swept) append_polygon_path(cr, f, poly);
+  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_WINDING);
+  set_color(cr, kSwept);
+  cairo_fill(cr);
+}
+
 // Filled footprints (non-zero winding), then the outlines of the convex
 // (primitive) footprints; mesh triangles unstroked.
 void draw_obstacles(cairo_t* cr, const Style& st, const PlotFrame& f, const Polygons& polys,
@@ -192,10 +206,12 @@ void draw_symbols(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScen
 }
 
 // Obstacles, paths and symbols, clipped to the plot area.
-void draw_data(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScene& sc, const Polygons& polys) {
+void draw_data(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScene& sc, const Polygons& polys,
+               const Polygons& swept) {
   cairo_save(cr);
   cairo_rectangle(cr, f.left_px, f.top_px, f.width_px, f.height_px);
   cairo_clip(cr);
+  draw_swept(cr, f, swept);
   draw_obstacles(cr, st, f, polys, *sc.world);
   for (const XyLayer& l : sc.layers) {
     stroke_polyline(cr, f, l.pts, l.use_mask ? &l.mask : nullptr, l.color, l.width * st.k, l.dashed);
@@ -204,9 +220,10 @@ void draw_data(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScene& 
   cairo_restore(cr);
 }
 
-std::vector<LegendEntry> legend_entries(const XyScene& sc, const Style& st, bool has_obstacles) {
+std::vector<LegendEntry> legend_entries(const XyScene& sc, const Style& st, bool has_obstacles, bool has_swept) {
   std::vector<LegendEntry> legend;
-  if (has_obstacles) legend.push_back({LegendEntry::Kind::kPatch, kObstacleFill, kObstacleEdge, 0, "obstacle"});
+  if (has_obstacles) legend.push_back({LegendEntry::Kind::kPatch, kObstacleFill, kObstacleEdge, 0, sc.obstacle_label});
+  if (has_swept) legend.push_back({LegendEntry::Kind::kPatch, kSwept, kSwept, 0, sc.swept_label});
   for (const auto& e : sc.legend) {
     LegendEntry x = e;
     x.width *= st.k;
@@ -251,10 +268,12 @@ void add_footprint_coverage(const std::vector<Vec2>& poly, const Style& st, cons
 
 // Pixels the legend should avoid: path points, obstacle coverage, and start,
 // goal and markers weighted heavily.
-std::vector<Vec2> legend_occupancy(const XyScene& sc, const Style& st, const PlotFrame& f, const Polygons& polys) {
+std::vector<Vec2> legend_occupancy(const XyScene& sc, const Style& st, const PlotFrame& f, const Polygons& polys,
+                                   const Polygons& swept) {
   std::vector<Vec2> occ;
   for (const auto& l : sc.layers) for (const Vec2& p : l.pts) if (p.allFinite()) occ.push_back(f.to_pixel(p));
   for (const auto& poly : polys) add_footprint_coverage(poly, st, f, &occ);
+  for (const auto& poly : swept) add_footprint_coverage(poly, st, f, &occ);
   if (sc.show_start_goal) {
     for (int i = 0; i < 200; ++i) {
       occ.push_back(f.to_pixel(sc.start));
@@ -276,18 +295,21 @@ Status render_xy_scene_impl(const XyScene& sc, const PlotOptions& opt, Image* ou
   const Style st = make_style(opt);
 
   const Polygons polys = world_footprints(*sc.world);
-  const Axes a = layout_equal_aspect(cr, st, opt, !sc.title.empty(), data_box(sc, polys));
+  const Polygons swept = sc.swept ? world_footprints(*sc.swept) : Polygons{};
+  Polygons all = polys;
+  all.insert(all.end(), swept.begin(), swept.end());
+  const Axes a = layout_equal_aspect(cr, st, opt, !sc.title.empty(), data_box(sc, all));
   const PlotFrame& f = a.f;
 
   draw_title(cr, st, opt, sc.title);
   draw_grid(cr, st, f, a.xt, a.yt);
-  draw_data(cr, st, f, sc, polys);
+  draw_data(cr, st, f, sc, polys, swept);
   draw_frame_ticks_labels(cr, st, f, a.xt, a.yt, "x [m]", "y [m]", a.ylw);
 
-  const std::vector<LegendEntry> legend = legend_entries(sc, st, !polys.empty());
+  const std::vector<LegendEntry> legend = legend_entries(sc, st, !polys.empty(), !swept.empty());
   if (!legend.empty()) {
     const LegendBox b = measure_legend(cr, st, legend);
-    draw_legend(cr, st, legend, place_legend(f, b, 14 * st.k, legend_occupancy(sc, st, f, polys)), b);
+    draw_legend(cr, st, legend, place_legend(f, b, 14 * st.k, legend_occupancy(sc, st, f, polys, swept)), b);
   }
 
   s = close_canvas(&cv, out);
@@ -311,6 +333,9 @@ Status render_xy_plot(const XyPlotSpec& spec, const PlotOptions& opt, Image* out
     XyScene sc;
     sc.title = spec.title;
     sc.world = &spec.world;
+    sc.swept = &spec.swept;
+    sc.obstacle_label = spec.obstacle_label;
+    sc.swept_label = spec.swept_label;
     if (!spec.planned.empty()) {
       sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
       sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
@@ -339,6 +364,9 @@ Status render_compare_plot(const ComparePlotSpec& spec, const PlotOptions& opt, 
     XyScene sc;
     sc.title = spec.title;
     sc.world = &spec.world;
+    sc.swept = &spec.swept;
+    sc.obstacle_label = spec.obstacle_label;
+    sc.swept_label = spec.swept_label;
     if (!spec.planned.empty()) {
       sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
       sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});

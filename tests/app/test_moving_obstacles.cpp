@@ -2,6 +2,7 @@
 // clearance metric and obstacles.csv all see the obstacle at its
 // closed-form pose. Paired: flown blind the crossing pole is hit, with the
 // sensor and the modified APF it is avoided.
+#include "app/moving_view.hpp"
 #include "sim/clearance.hpp"
 #include "test_util.hpp"
 
@@ -68,4 +69,64 @@ TEST(MovingObstacles, ObstacleLogIsTenHertzAtTheClosedFormPosition) {
 TEST(MovingObstacles, StaticWorldWritesNoObstacleLog) {
   const auto r = test::fly(test::load("tests/app/scenarios/free_3d.yaml"), app::Method::kModified);
   EXPECT_TRUE(r.obstacle_log.empty());
+}
+
+namespace {
+
+Shape sphere_moving_along_x(double x0, double vx) {
+  Shape s;
+  s.kind = Shape::Kind::kSphere;
+  s.radius_m = 1.0;
+  s.X_WS.translation() = Vec3(x0, 0, 2);
+  s.motion.kind = ObstacleMotion::Kind::kVelocity;
+  s.motion.velocity_W_mps = Vec3(vx, 0, 0);
+  return s;
+}
+
+}  // namespace
+
+TEST(MovingView, WorldAtTimePlacesTheMovingObstaclesAndLeavesTheStaticOnes) {
+  WorldGeometry w;
+  w.obstacles.push_back(sphere_moving_along_x(-10.0, 2.0));
+  w.obstacles.push_back(sphere_moving_along_x(5.0, 0.0));  // velocity 0: static
+  const WorldGeometry at = app::world_at_time(w, 3.0);
+  EXPECT_EQ(at.obstacles[0].X_WS.translation(), Vec3(-4, 0, 2));
+  EXPECT_FALSE(at.obstacles[0].motion.moving());
+  EXPECT_EQ(at.obstacles[1].X_WS.translation(), Vec3(5, 0, 2));
+}
+
+TEST(MovingView, SweptHasOneFootprintPerTenthOfASecondOfEachMovingObstacle) {
+  WorldGeometry w;
+  w.obstacles.push_back(sphere_moving_along_x(-10.0, 2.0));
+  w.obstacles.push_back(sphere_moving_along_x(5.0, 0.0));
+  const WorldGeometry swept = app::swept_obstacles(w, 10.0);
+  ASSERT_EQ(swept.obstacles.size(), 101u);  // 0, 0.1, ..., 10 s; the static one is left out
+  EXPECT_EQ(swept.obstacles.front().X_WS.translation(), Vec3(-10, 0, 2));
+  EXPECT_EQ(swept.obstacles.back().X_WS.translation(), Vec3(10, 0, 2));
+  // A long run is capped, still from 0 to the end.
+  const WorldGeometry long_run = app::swept_obstacles(w, 1e4);
+  EXPECT_EQ(long_run.obstacles.size(), static_cast<size_t>(app::kSweptSamples + 1));
+  EXPECT_EQ(long_run.obstacles.back().X_WS.translation(), Vec3(-10 + 2e4, 0, 2));
+  const auto tracks = app::obstacle_tracks(w, 10.0);
+  ASSERT_EQ(tracks.size(), 1u);
+  EXPECT_EQ(tracks[0].size(), 101u);
+}
+
+// A vehicle hovering at the origin and a sphere passing along x at 1 m/s:
+// the closest approach is when the sphere is over the origin, t = 10 s.
+TEST(MovingView, MinClearanceMomentIsTheClosestApproachOfTheMovingSphere) {
+  WorldGeometry w;
+  w.obstacles.push_back(sphere_moving_along_x(-10.0, 1.0));
+  std::vector<double> t;
+  std::vector<Vec3> p;
+  for (int i = 0; i <= 200; ++i) {
+    t.push_back(0.1 * i);
+    p.push_back(Vec3(0, 3, 2));
+  }
+  const auto m = app::min_clearance_moment(w, t, p);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->index, 100u);
+  EXPECT_NEAR(m->t_s, 10.0, 1e-9);
+  EXPECT_NEAR(m->clearance_m, 2.0, 1e-9);
+  EXPECT_FALSE(app::min_clearance_moment(WorldGeometry{}, t, p).has_value());
 }

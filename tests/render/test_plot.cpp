@@ -135,6 +135,25 @@ TEST(XyPlot, FootprintsPathsAndMarkersHaveTheirColours) {
   EXPECT_TRUE(near_color(img.at(5, 600), Pixel{255, 255, 255, 255}, 0));
 }
 
+// Swept footprints (moving obstacles): one faint, uniform fill where any of
+// them lies, between the white background and the obstacle grey; overlaps
+// are not darker (their union is filled once).
+TEST(XyPlot, SweptFootprintsAreOneFaintUniformFill) {
+  XyPlotSpec s = sample_xy();
+  for (int i = 0; i <= 20; ++i) s.swept.obstacles.push_back(cylinder(Vec2(16.0, -8.0 + 0.2 * i), 1.0));
+  Image img;
+  PlotFrame f;
+  ASSERT_TRUE(render_xy_plot(s, PlotOptions{}, &img, &f).ok());
+  const Pixel obstacle = px(img, f, Vec2(4, -6));
+  const Pixel one = px(img, f, Vec2(16.0, -8.9));    // inside the first footprint only
+  const Pixel many = px(img, f, Vec2(16.1, -5.9));   // inside about ten of them
+  const Pixel outside = px(img, f, Vec2(18.1, -5.9));
+  EXPECT_TRUE(near_color(one, many, 1));
+  EXPECT_LT(one.r, 250);
+  EXPECT_GT(one.r, obstacle.r + 20);
+  EXPECT_GT(outside.r, 250);
+}
+
 TEST(XyPlot, PlannedIsDashed) {
   XyPlotSpec s;
   for (int i = 0; i <= 200; ++i) s.planned.emplace_back(0.1 * i, 0.0);
