@@ -344,6 +344,17 @@ Status parse_random_world(const YAML::Node& node, const std::string& file, const
       s.sphere_z_min_m = z[0];
       s.sphere_z_max_m = z[1];
     }
+    if (r.has("moving")) {
+      Reader m = r.section("moving");
+      s.moving_count = static_cast<int>(m.integer("count", 0, 0, kMaxCount, true));
+      m.range("speed", &s.moving_speed_min_mps, &s.moving_speed_max_mps, 0.0, 100.0);
+      m.finish();
+      if (s.kind == "maze") m.fail(m.path(), "maze walls do not move; use forest, walls or mixed");
+      if (s.moving_count > s.count) {
+        m.fail(m.key("count"), "must be <= " + key + ".count (" + std::to_string(s.count) + "), got " +
+                                   std::to_string(s.moving_count));
+      }
+    }
     r.finish();
   } catch (const RandomWorldError& e) {
     return Status::Error(Status::Code::kInvalidInput, e.what());
@@ -479,6 +490,7 @@ Status generate_random_world(const RandomWorldSpec& spec, const RandomWorldConte
     add_path_check_work(fps, check, cells, spec.resolution_m, &work);
     if (work > kMaxWork) return error(key, too_much);
     if (path_exists(fps, check, points, &last_why)) {
+      assign_random_motion(spec, rng, &obs);  // after the check: it is of the world at t = 0
       out->obstacles = std::move(obs);
       out->attempts = attempt + 1;
       return Status::Ok();

@@ -44,6 +44,12 @@ struct RandomWorldSpec {
   double box_min_m = 1.0, box_max_m = 3.0;             // mixed boxes: footprint side lengths
   double sphere_radius_min_m = 0.5, sphere_radius_max_m = 1.5;  // mixed spheres
   double sphere_z_min_m = 1.0, sphere_z_max_m = 4.0;            // mixed spheres: centre height
+  // moving: {count, speed}: that many of the generated obstacles (not maze
+  // walls) move at a constant speed in a random horizontal direction,
+  // ping-ponging between their start and where their footprint meets the
+  // area's edge (random_motion.cpp).
+  int moving_count = 0;
+  double moving_speed_min_mps = 0.5, moving_speed_max_mps = 1.5;
 };
 
 // Parses `node` (the value of world.random). `file` and `key` ("world.random")
@@ -110,5 +116,15 @@ bool path_exists(const std::vector<Footprint>& footprints, const PathCheck& chec
                  std::string* why = nullptr);
 // The domain the loader uses: the area, start and waypoints, expanded.
 PathCheck path_check_for(const RandomWorldSpec& spec, const RandomWorldContext& ctx);
+
+// world.random.moving: picks spec.moving_count distinct obstacles of
+// `generated` (partial Fisher-Yates) and gives each, drawn in that order from
+// rng, a direction in [0, 2 pi) and a speed in the speed range: a pingpong
+// path from its start to where its footprint (circle radius, or rectangle
+// half diagonal) meets the area's edge along that direction. Values on the
+// 1e-6 grid. An obstacle already at the edge in that direction moves the
+// opposite way; one with no room either way (an area no wider than it)
+// stays static.
+void assign_random_motion(const RandomWorldSpec& spec, std::mt19937_64& rng, std::vector<ObstacleSpec>* generated);
 
 }  // namespace apfsim::scenario

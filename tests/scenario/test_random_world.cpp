@@ -362,3 +362,50 @@ TEST(RandomWorld, KindsMakeTheirShapes) {
   EXPECT_EQ(both.obstacles.front().shape.kind, Shape::Kind::kSphere);
   EXPECT_EQ(both.obstacles.size(), 26u);
 }
+
+// world.random.moving (issue #13): N of the generated obstacles ping-pong at
+// a speed in the range between their start and the area's edge (their
+// footprint inside it); the static world is the one without the key, and
+// the resolved file reloads to the identical motion.
+TEST(RandomWorld, GivenMovingCountThenThatManyPingPongInsideTheArea) {
+  const std::string base = "{kind: forest, count: 12, area: [4, -10, 36, 12], radius: [0.5, 0.5]";
+  const Scenario still = load_ok(scenario_text(base + "}", "4"));
+  const Scenario moving = load_ok(scenario_text(base + ", moving: {count: 5, speed: [0.4, 0.9]}}", "4"));
+  ASSERT_EQ(still.obstacles.size(), moving.obstacles.size());
+  int n = 0;
+  for (size_t i = 0; i < moving.obstacles.size(); ++i) {
+    const Shape& a = still.obstacles[i].shape;
+    const Shape& b = moving.obstacles[i].shape;
+    EXPECT_EQ(a.X_WS.matrix(), b.X_WS.matrix()) << i;  // the same world at t = 0
+    EXPECT_FALSE(a.motion.moving());
+    if (!b.motion.moving()) continue;
+    ++n;
+    EXPECT_EQ(b.motion.mode, ObstacleMotion::Mode::kPingpong);
+    EXPECT_GE(b.motion.speed_mps, 0.4);
+    EXPECT_LE(b.motion.speed_mps, 0.9);
+    ASSERT_EQ(b.motion.path_W_m.size(), 1u);
+    const Vec3 end = b.motion.path_W_m[0];
+    EXPECT_EQ(end.z(), b.X_WS.translation().z());  // horizontal
+    // The far end: the footprint (radius 0.5) touches the area's edge.
+    const double to_edge = std::min({end.x() - 4.0, 36.0 - end.x(), end.y() + 10.0, 12.0 - end.y()});
+    EXPECT_NEAR(to_edge, 0.5, 1e-5) << i;
+  }
+  EXPECT_EQ(n, 5);
+  const Scenario back = load_ok(scenario::to_resolved_yaml(moving, std::nullopt));
+  EXPECT_EQ(scenario::to_resolved_yaml(back, std::nullopt), scenario::to_resolved_yaml(moving, std::nullopt));
+  // Same seed, same motion.
+  const Scenario again = load_ok(scenario_text(base + ", moving: {count: 5, speed: [0.4, 0.9]}}", "4"));
+  EXPECT_EQ(scenario::to_resolved_yaml(again, 60.0), scenario::to_resolved_yaml(moving, 60.0));
+}
+
+TEST(RandomWorld, GivenBadMovingSpecThenOneLineNamingTheKey) {
+  EXPECT_NE(load_error(scenario_text("{kind: maze, count: 30, area: [5, -10, 35, 15], moving: {count: 2}}"))
+                .find("world.random.moving: maze walls do not move"),
+            std::string::npos);
+  EXPECT_NE(load_error(scenario_text("{kind: forest, count: 3, area: [4, -10, 36, 12], moving: {count: 4}}"))
+                .find("world.random.moving.count: must be <= world.random.count (3), got 4"),
+            std::string::npos);
+  EXPECT_NE(load_error(scenario_text("{kind: forest, count: 3, area: [4, -10, 36, 12], moving: {speed: [1, 2]}}"))
+                .find("world.random.moving.count: required key missing"),
+            std::string::npos);
+}
