@@ -140,6 +140,129 @@ bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int 
   return true;
 }
 
+// The occupied cells of the fast back end: cell c holds the sorted points
+// [start[c], start[c + 1]), copied into pts (x y z per point, float, m).
+struct CellGrid {
+  std::vector<std::uint64_t> cell_key;  // packed key of every cell, increasing
+  std::vector<int> start;               // cells + 1 entries
+  std::vector<float> pts;               // 3 per point, in sorted order [m]
+  std::vector<int> cell_of_point;       // per input point
+  std::vector<float> box;               // 6 per cell: AABB lo xyz, hi xyz [m]
+};
+
+// Splits the sorted (key, point) pairs into cells and copies the points in that order.
+void group_cells(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint64_t>& keys,
+                 const std::vector<int>& order, CellGrid* g) {
+  const size_t n = points.size();
+  g->pts.resize(3 * n);
+  g->cell_of_point.resize(n);
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || keys[k] != keys[k - 1]) {
+      g->cell_key.push_back(keys[k]);
+      g->start.push_back(static_cast<int>(k));
+    }
+    const auto& p = points[static_cast<size_t>(order[k])];
+    g->pts[3 * k] = p.x();
+    g->pts[3 * k + 1] = p.y();
+    g->pts[3 * k + 2] = p.z();
+    g->cell_of_point[static_cast<size_t>(order[k])] = static_cast<int>(g->cell_key.size() - 1);
+  }
+  g->start.push_back(static_cast<int>(n));
+}
+
+// Axis-aligned bounding box of the points of every cell [m].
+void cell_boxes(CellGrid* g) {
+  const size_t cells = g->cell_key.size();
+  const std::vector<int>& start = g->start;
+  const std::vector<float>& pts = g->pts;
+  g->box.resize(6 * cells);  // lo xyz, hi xyz
+  for (size_t c = 0; c < cells; ++c) {
+    float* b = &g->box[6 * c];
+    for (int a = 0; a < 3; ++a) {
+      b[a] = std::numeric_limits<float>::infinity();
+      b[3 + a] = -std::numeric_limits<float>::infinity();
+    }
+    for (int k = start[c]; k < start[c + 1]; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        const float v = pts[3 * static_cast<size_t>(k) + static_cast<size_t>(a)];
+        b[a] = std::min(b[a], v);
+        b[3 + a] = std::max(b[3 + a], v);
+      }
+    }
+  }
+}
+
+// Joins two cells of the grid if any of their point pairs passes PCL's test
+// (squared distance < r2, float): by the AABBs alone where they decide it.
+struct CellJoiner {
+  const CellGrid& g;
+  UnionFind& uf;
+  float r2;     // squared tolerance [m^2]
+  double far2;  // AABB gap^2 above this: surely apart [m^2]
+  double near2; // AABB span^2 below this: surely within tol [m^2]
+
+  void operator()(size_t a, size_t b) const {
+    const int ra = uf.find(static_cast<int>(a));
+    const int rb = uf.find(static_cast<int>(b));
+    if (ra == rb) return;
+    const float* ba = &g.box[6 * a];
+    const float* bb = &g.box[6 * b];
+    double gap2 = 0.0, span2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double gk = std::max({0.0, static_cast<double>(bb[k]) - ba[3 + k], static_cast<double>(ba[k]) - bb[3 + k]});
+      const double sk = std::max(static_cast<double>(bb[3 + k]) - ba[k], static_cast<double>(ba[3 + k]) - bb[k]);
+      gap2 += gk * gk;
+      span2 += sk * sk;
+    }
+    if (gap2 > far2) return;
+    if (span2 < near2) {
+      uf.unite_roots(ra, rb);
+      return;
+    }
+    for (int i = g.start[a]; i < g.start[a + 1]; ++i) {
+      const float* pi = &g.pts[3 * static_cast<size_t>(i)];
+      for (int j = g.start[b]; j < g.start[b + 1]; ++j) {
+        if (dist2_flann(pi, &g.pts[3 * static_cast<size_t>(j)]) < r2) {
+          uf.unite_roots(ra, rb);
+          return;
+        }
+      }
+    }
+  }
+};
+
+// Key offsets of the 12 half-space neighbour rows (dy, dz) with dz > 0, or
+// dz == 0 and dy > 0, for a grid of row length X and layer size XY cells.
+std::vector<std::uint64_t> neighbour_row_offsets(std::uint64_t X, std::uint64_t XY) {
+  std::vector<std::uint64_t> row_offset;
+  for (int dz = 0; dz <= 2; ++dz) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      if (dz == 0 && dy <= 0) continue;
+      // Unsigned wrap-around is intended: keys stay in range thanks to the padding.
+      row_offset.push_back(static_cast<std::uint64_t>(dz) * XY + static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) * X);
+    }
+  }
+  return row_offset;
+}
+
+// Visits every cell in key order and tries to join it with its neighbours
+// after it: the next 2 keys of its row and 5 keys of each neighbour row.
+void join_neighbour_cells(const CellGrid& g, const std::vector<std::uint64_t>& row_offset, const CellJoiner& try_join) {
+  const std::vector<std::uint64_t>& cell_key = g.cell_key;
+  const size_t cells = cell_key.size();
+  std::vector<size_t> row_ptr(row_offset.size(), 0);
+  for (size_t c = 0; c < cells; ++c) {
+    const std::uint64_t key = cell_key[c];
+    for (size_t q = c + 1; q < cells && cell_key[q] <= key + 2; ++q) try_join(c, q);
+    for (size_t r = 0; r < row_offset.size(); ++r) {
+      const std::uint64_t first = key + row_offset[r] - 2;
+      size_t& p = row_ptr[r];
+      while (p < cells && cell_key[p] < first) ++p;
+      for (size_t q = p; q < cells && cell_key[q] <= first + 4; ++q) try_join(c, q);
+    }
+  }
+}
+
 // The fast back end. Cells have edge s = tol / sqrt(3) * (1 - 1e-4), so any
 // two points of one cell are closer than tol (always neighbours, with a wide
 // margin over float rounding) and a neighbour can be at most 2 cells away per
@@ -172,95 +295,18 @@ bool fast_clusters(const std::vector<Eigen::Vector3f>& points, float tol_f, size
   const std::uint64_t X = dims[0];
   const std::uint64_t XY = dims[0] * dims[1];
 
-  // Cells: [start[c], start[c + 1]) in sorted order; points copied in that order.
-  std::vector<std::uint64_t> cell_key;
-  std::vector<int> start;
-  std::vector<float> pts(3 * n);
-  std::vector<int> cell_of_point(n);
-  for (size_t k = 0; k < n; ++k) {
-    if (k == 0 || keys[k] != keys[k - 1]) {
-      cell_key.push_back(keys[k]);
-      start.push_back(static_cast<int>(k));
-    }
-    const auto& p = points[static_cast<size_t>(order[k])];
-    pts[3 * k] = p.x();
-    pts[3 * k + 1] = p.y();
-    pts[3 * k + 2] = p.z();
-    cell_of_point[static_cast<size_t>(order[k])] = static_cast<int>(cell_key.size() - 1);
-  }
-  const size_t cells = cell_key.size();
-  start.push_back(static_cast<int>(n));
+  CellGrid grid;
+  group_cells(points, keys, order, &grid);
+  cell_boxes(&grid);
 
-  std::vector<float> box(6 * cells);  // lo xyz, hi xyz
-  for (size_t c = 0; c < cells; ++c) {
-    float* b = &box[6 * c];
-    for (int a = 0; a < 3; ++a) {
-      b[a] = std::numeric_limits<float>::infinity();
-      b[3 + a] = -std::numeric_limits<float>::infinity();
-    }
-    for (int k = start[c]; k < start[c + 1]; ++k) {
-      for (int a = 0; a < 3; ++a) {
-        const float v = pts[3 * static_cast<size_t>(k) + static_cast<size_t>(a)];
-        b[a] = std::min(b[a], v);
-        b[3 + a] = std::max(b[3 + a], v);
-      }
-    }
-  }
-
-  UnionFind uf(cells);
+  UnionFind uf(grid.cell_key.size());
   const double far2 = r2d * (1.0 + 1e-5);
   const double near2 = r2d * (1.0 - 1e-5);
-  auto try_join = [&](size_t a, size_t b) {
-    const int ra = uf.find(static_cast<int>(a));
-    const int rb = uf.find(static_cast<int>(b));
-    if (ra == rb) return;
-    const float* ba = &box[6 * a];
-    const float* bb = &box[6 * b];
-    double gap2 = 0.0, span2 = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double g = std::max({0.0, static_cast<double>(bb[k]) - ba[3 + k], static_cast<double>(ba[k]) - bb[3 + k]});
-      const double s = std::max(static_cast<double>(bb[3 + k]) - ba[k], static_cast<double>(ba[3 + k]) - bb[k]);
-      gap2 += g * g;
-      span2 += s * s;
-    }
-    if (gap2 > far2) return;
-    if (span2 < near2) {
-      uf.unite_roots(ra, rb);
-      return;
-    }
-    for (int i = start[a]; i < start[a + 1]; ++i) {
-      const float* pi = &pts[3 * static_cast<size_t>(i)];
-      for (int j = start[b]; j < start[b + 1]; ++j) {
-        if (dist2_flann(pi, &pts[3 * static_cast<size_t>(j)]) < r2) {
-          uf.unite_roots(ra, rb);
-          return;
-        }
-      }
-    }
-  };
+  const CellJoiner try_join{grid, uf, r2, far2, near2};
+  join_neighbour_cells(grid, neighbour_row_offsets(X, XY), try_join);
 
-  // Half-space neighbour rows: (dy, dz) with dz > 0, or dz == 0 and dy > 0.
-  std::vector<std::uint64_t> row_offset;
-  for (int dz = 0; dz <= 2; ++dz) {
-    for (int dy = -2; dy <= 2; ++dy) {
-      if (dz == 0 && dy <= 0) continue;
-      // Unsigned wrap-around is intended: keys stay in range thanks to the padding.
-      row_offset.push_back(static_cast<std::uint64_t>(dz) * XY + static_cast<std::uint64_t>(static_cast<std::int64_t>(dy)) * X);
-    }
-  }
-  std::vector<size_t> row_ptr(row_offset.size(), 0);
-  for (size_t c = 0; c < cells; ++c) {
-    const std::uint64_t key = cell_key[c];
-    for (size_t q = c + 1; q < cells && cell_key[q] <= key + 2; ++q) try_join(c, q);
-    for (size_t r = 0; r < row_offset.size(); ++r) {
-      const std::uint64_t first = key + row_offset[r] - 2;
-      size_t& p = row_ptr[r];
-      while (p < cells && cell_key[p] < first) ++p;
-      for (size_t q = p; q < cells && cell_key[q] <= first + 4; ++q) try_join(c, q);
-    }
-  }
-
-  *out = collect(n, cells, [&](size_t i) { return uf.find(cell_of_point[i]); }, min_points, max_points);
+  *out = collect(n, grid.cell_key.size(), [&](size_t i) { return uf.find(grid.cell_of_point[i]); }, min_points,
+                 max_points);
   return true;
 }
 

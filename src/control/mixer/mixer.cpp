@@ -9,7 +9,14 @@
 namespace apfsim::control {
 
 namespace {
-using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Mixer::kMaxRotors, 1>;  // no heap
+// Replaces non-finite parts of the demand by zero: collective F [N], torque tau [N m, B].
+Status sanitize_demand(double* F, Vec3* tau) {
+  if (std::isfinite(*F) && tau->allFinite()) return Status::Ok();
+  // Report the error; the output is still a valid thrust vector.
+  *F = std::isfinite(*F) ? *F : 0.0;
+  *tau = tau->allFinite() ? *tau : Vec3::Zero();
+  return Status::Error(Status::Code::kNonFinite, "mixer: non-finite demand");
+}
 }  // namespace
 
 Status Mixer::configure(const std::vector<RotorParams>& rotors, const MixerConfig& config) {
@@ -90,30 +97,10 @@ Eigen::Vector4d Mixer::wrench(const std::vector<double>& thrust_N) const {
   return w;
 }
 
-Status Mixer::mix(double collective_N, const Vec3& torque_B_Nm, MixerOutput* out) const {
-  if (out == nullptr) return Status::Error(Status::Code::kInvalidInput, "mixer: null output");
-  const int n = num_rotors();
-  out->thrust_N.assign(n, 0.0);
-  if (n == 0) return Status::Error(Status::Code::kInvalidInput, "mixer: not configured");
-  Status status = Status::Ok();
-  double F = collective_N;
-  Vec3 tau = torque_B_Nm;
-  if (!std::isfinite(F) || !tau.allFinite()) {
-    // Replace the non-finite parts by zero (torque) / zero (collective) and
-    // report the error; the output is still a valid thrust vector.
-    F = std::isfinite(F) ? F : 0.0;
-    tau = tau.allFinite() ? tau : Vec3::Zero();
-    status = Status::Error(Status::Code::kNonFinite, "mixer: non-finite demand");
-  }
-
-  Vec uF(n), urp(n), uy(n), base(n);
-  uF = Binv_.col(0);
-  urp = Binv_.col(1) * tau.x() + Binv_.col(2) * tau.y();
-  uy = Binv_.col(3) * tau.z();
-
-  // Stage 1: roll/pitch at the largest scale that fits with some shift.
+double Mixer::roll_pitch_stage(const Patterns& u, double F, double* shift) const {
+  // Whether F uF + k_rp urp + k_y uy fits with some shift; the shift interval [N].
   auto fits = [&](double k_rp, double k_y, double* dmin, double* dmax) {
-    Vec b = uF * F + k_rp * urp + k_y * uy;
+    RotorVector b = u.F * F + k_rp * u.rp + k_y * u.y;
     return shift_interval(b, dmin, dmax);
   };
   double dmin = 0.0, dmax = 0.0;
@@ -137,11 +124,15 @@ Status Mixer::mix(double collective_N, const Vec3& torque_B_Nm, MixerOutput* out
       dmin = dmax = 0.0;
     }
   }
-  const double shift = std::clamp(0.0, dmin, dmax);
+  *shift = std::clamp(0.0, dmin, dmax);
+  return k_rp;
+}
 
-  // Stage 2: yaw at the largest scale that fits at this shift.
+double Mixer::yaw_stage(const Patterns& u, double F, double shift, double k_rp) const {
+  const int n = num_rotors();
+  // Whether yaw scale k_y fits the rotor limits at this shift and roll/pitch scale.
   auto fits_yaw = [&](double k_y) {
-    Vec b = uF * (F + shift) + k_rp * urp + k_y * uy;
+    RotorVector b = u.F * (F + shift) + k_rp * u.rp + k_y * u.y;
     for (int i = 0; i < n; ++i) {
       if (b(i) < lo_(i) - 1e-9 || b(i) > hi_(i) + 1e-9) return false;
     }
@@ -161,13 +152,46 @@ Status Mixer::mix(double collective_N, const Vec3& torque_B_Nm, MixerOutput* out
     }
     k_y = lo;
   }
-  base = uF * (F + shift) + k_rp * urp + k_y * uy;
+  return k_y;
+}
+
+bool Mixer::clip_thrusts(const RotorVector& base, std::vector<double>* thrust_N) const {
+  const int n = num_rotors();
   bool clipped = false;
   for (int i = 0; i < n; ++i) {
     const double t = std::clamp(base(i), lo_(i), hi_(i));
     clipped = clipped || std::abs(t - base(i)) > 1e-9;
-    out->thrust_N[i] = t;
+    (*thrust_N)[i] = t;
   }
+  return clipped;
+}
+
+Status Mixer::mix(double collective_N, const Vec3& torque_B_Nm, MixerOutput* out) const {
+  if (out == nullptr) return Status::Error(Status::Code::kInvalidInput, "mixer: null output");
+  const int n = num_rotors();
+  out->thrust_N.assign(n, 0.0);
+  if (n == 0) return Status::Error(Status::Code::kInvalidInput, "mixer: not configured");
+  double F = collective_N;
+  Vec3 tau = torque_B_Nm;
+  Status status = sanitize_demand(&F, &tau);
+
+  Patterns u;
+  u.F.resize(n);
+  u.rp.resize(n);
+  u.y.resize(n);
+  RotorVector base(n);
+  u.F = Binv_.col(0);
+  u.rp = Binv_.col(1) * tau.x() + Binv_.col(2) * tau.y();
+  u.y = Binv_.col(3) * tau.z();
+
+  // Stage 1: roll/pitch at the largest scale that fits with some shift.
+  double shift = 0.0;
+  const double k_rp = roll_pitch_stage(u, F, &shift);
+  // Stage 2: yaw at the largest scale that fits at this shift.
+  const double k_y = yaw_stage(u, F, shift, k_rp);
+  // Stage 3: final clip (numerical safety).
+  base = u.F * (F + shift) + k_rp * u.rp + k_y * u.y;
+  const bool clipped = clip_thrusts(base, &out->thrust_N);
   const Eigen::Vector4d w = wrench(out->thrust_N);
   out->collective_N = w(0);
   out->torque_B_Nm = w.tail<3>();

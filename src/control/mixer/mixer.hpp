@@ -64,9 +64,24 @@ class Mixer {
   double max_collective_N() const { return max_collective_N_; }
 
  private:
+  // Per-rotor vector, at most kMaxRotors (no heap).
+  using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
+  // Rotor thrust patterns of the demand: F per N of collective [-], rp and y
+  // for the demanded roll/pitch and yaw torques [N].
+  struct Patterns {
+    RotorVector F, rp, y;
+  };
+
   // Interval of collective shifts d with lo <= base + d * uF <= hi.
   bool shift_interval(const Eigen::Ref<const Eigen::VectorXd>& base, double* dmin,
                       double* dmax) const;
+  // Steps of mix(), in order.
+  // Stage 1: roll/pitch scale (1 or the largest that fits) and the shift closest to 0 [N].
+  double roll_pitch_stage(const Patterns& u, double F, double* shift) const;
+  // Stage 2: yaw scale (1 or the largest that fits without moving the collective).
+  double yaw_stage(const Patterns& u, double F, double shift, double k_rp) const;
+  // Stage 3: clips base into [lo, hi] per rotor into *thrust_N [N]; true if any moved.
+  bool clip_thrusts(const RotorVector& base, std::vector<double>* thrust_N) const;
 
   MixerConfig config_;
   Allocation B_;

@@ -75,8 +75,7 @@ Status ChainMpc::configure(const ChainMpcConfig& c) {
   return Status::Ok();
 }
 
-Status ChainMpc::build() {
-  const ChainMpcConfig& c = config_;
+void ChainMpc::build_prediction() {
   const int N = N_;
   Phi_.setZero(4 * N, 4);
   Gamma_.setZero(4 * N, N);
@@ -91,6 +90,11 @@ Status ChainMpc::build() {
     Phi_.block<4, 4>(4 * (i - 1), 0) = Phi;
     Gamma_.block(4 * (i - 1), 0, 4, N) = Gam;
   }
+}
+
+Eigen::MatrixXd ChainMpc::build_cost() {
+  const ChainMpcConfig& c = config_;
+  const int N = N_;
   Eigen::VectorXd qdiag(4 * N);
   for (int i = 0; i < N; ++i) {
     qdiag(4 * i + 0) = c.q_p;
@@ -111,66 +115,78 @@ Status ChainMpc::build() {
     Fp_.col(i) = QG.row(4 * i + 0).transpose();
     Fv_.col(i) = QG.row(4 * i + 1).transpose();
   }
-  // Constraint points: every predicted state, plus intermediate points every
-  // fine_spacing_s up to fine_until_s and every medium_spacing_s up to
-  // medium_until_s (times from now), so that the part of the plan the next
-  // ticks execute is checked on (close to) their own 10 ms grid.
-  struct Point {
-    double t;
-    Eigen::Matrix4d phi;
-    Eigen::MatrixXd gam;  // 4 x N
-  };
-  std::vector<Point> pts;
-  std::vector<double> t_state(N + 1, 0.0);  // t_state[i]: time of predicted state i
+  return H;
+}
+
+std::vector<double> ChainMpc::state_times() const {
+  std::vector<double> t_state(N_ + 1, 0.0);
+  for (int i = 0; i < N_; ++i) t_state[i + 1] = t_state[i] + dt_[i];
+  return t_state;
+}
+
+ChainMpc::ConstraintPoint ChainMpc::point_in_step(int k, double t0, double tau) {
+  const int N = N_;
+  const Eigen::Matrix4d At = transition(tau);
+  ConstraintPoint q{t0 + tau, At * Phi_.block<4, 4>(4 * (k - 1), 0),
+                    At * Gamma_.block(4 * (k - 1), 0, 4, N)};
+  q.gam.col(k) += input_vector(tau) * sigma_[k];
+  return q;
+}
+
+void ChainMpc::add_fine_points(const std::vector<double>& t_state, double spacing, double until,
+                               std::vector<ConstraintPoint>* pts) {
+  if (!(spacing > 0.0)) return;
+  for (int k = 1; k < N_; ++k) {  // segment k: [t_state[k], t_state[k+1]]
+    const double t0 = t_state[k];
+    if (t0 >= until - 1e-9) break;
+    const int sub = static_cast<int>(std::floor(dt_[k] / spacing + 1e-9));
+    for (int m = 1; m < sub; ++m) {
+      const double tau = m * spacing;
+      if (t0 + tau > until + 1e-9 || tau > dt_[k] - 1e-9) break;
+      pts->push_back(point_in_step(k, t0, tau));
+    }
+  }
+}
+
+void ChainMpc::add_medium_points(const std::vector<double>& t_state,
+                                 std::vector<ConstraintPoint>* pts) {
+  const ChainMpcConfig& c = config_;
+  if (!(c.medium_constraint_spacing_s > 0.0)) return;
+  const double fine_end = c.fine_constraint_spacing_s > 0.0 ? c.fine_constraint_until_s : 0.0;
+  for (int k = 1; k < N_; ++k) {
+    const double t0 = t_state[k];
+    if (t0 >= c.medium_constraint_until_s - 1e-9) break;
+    if (t_state[k + 1] <= fine_end + 1e-9) continue;
+    const int sub = static_cast<int>(std::floor(dt_[k] / c.medium_constraint_spacing_s + 1e-9));
+    for (int m = 1; m < sub; ++m) {
+      const double tau = m * c.medium_constraint_spacing_s;
+      if (t0 + tau <= fine_end + 1e-9) continue;
+      if (t0 + tau > c.medium_constraint_until_s + 1e-9) break;
+      pts->push_back(point_in_step(k, t0, tau));
+    }
+  }
+}
+
+std::vector<ChainMpc::ConstraintPoint> ChainMpc::constraint_points() {
+  const ChainMpcConfig& c = config_;
+  const int N = N_;
+  const std::vector<double> t_state = state_times();  // t_state[i]: time of predicted state i
+  std::vector<ConstraintPoint> pts;
   for (int i = 0; i < N; ++i) {
-    t_state[i + 1] = t_state[i] + dt_[i];
-    pts.push_back(Point{t_state[i + 1], Phi_.block<4, 4>(4 * i, 0), Gamma_.block(4 * i, 0, 4, N)});
+    pts.push_back(ConstraintPoint{t_state[i + 1], Phi_.block<4, 4>(4 * i, 0),
+                                  Gamma_.block(4 * i, 0, 4, N)});
   }
-  auto add_points = [&](double spacing, double until) {
-    if (!(spacing > 0.0)) return;
-    for (int k = 1; k < N; ++k) {  // segment k: [t_state[k], t_state[k+1]]
-      const double t0 = t_state[k];
-      if (t0 >= until - 1e-9) break;
-      const int sub = static_cast<int>(std::floor(dt_[k] / spacing + 1e-9));
-      for (int m = 1; m < sub; ++m) {
-        const double tau = m * spacing;
-        if (t0 + tau > until + 1e-9 || tau > dt_[k] - 1e-9) break;
-        const Eigen::Matrix4d At = transition(tau);
-        Point q{t0 + tau, At * Phi_.block<4, 4>(4 * (k - 1), 0),
-                At * Gamma_.block(4 * (k - 1), 0, 4, N)};
-        q.gam.col(k) += input_vector(tau) * sigma_[k];
-        pts.push_back(q);
-      }
-    }
-  };
-  add_points(c.fine_constraint_spacing_s, c.fine_constraint_until_s);
-  // Medium points only where the fine ones do not reach.
-  if (c.medium_constraint_spacing_s > 0.0) {
-    const double fine_end = c.fine_constraint_spacing_s > 0.0 ? c.fine_constraint_until_s : 0.0;
-    for (int k = 1; k < N; ++k) {
-      const double t0 = t_state[k];
-      if (t0 >= c.medium_constraint_until_s - 1e-9) break;
-      if (t_state[k + 1] <= fine_end + 1e-9) continue;
-      const int sub = static_cast<int>(std::floor(dt_[k] / c.medium_constraint_spacing_s + 1e-9));
-      for (int m = 1; m < sub; ++m) {
-        const double tau = m * c.medium_constraint_spacing_s;
-        if (t0 + tau <= fine_end + 1e-9) continue;
-        if (t0 + tau > c.medium_constraint_until_s + 1e-9) break;
-        const Eigen::Matrix4d At = transition(tau);
-        Point q{t0 + tau, At * Phi_.block<4, 4>(4 * (k - 1), 0),
-                At * Gamma_.block(4 * (k - 1), 0, 4, N)};
-        q.gam.col(k) += input_vector(tau) * sigma_[k];
-        pts.push_back(q);
-      }
-    }
-  }
-  std::sort(pts.begin(), pts.end(), [](const Point& x, const Point& y) { return x.t < y.t; });
+  add_fine_points(t_state, c.fine_constraint_spacing_s, c.fine_constraint_until_s, &pts);
+  add_medium_points(t_state, &pts);  // only where the fine ones do not reach
+  std::sort(pts.begin(), pts.end(),
+            [](const ConstraintPoint& x, const ConstraintPoint& y) { return x.t < y.t; });
+  return pts;
+}
+
+std::vector<std::pair<int, double>> ChainMpc::intersample_rows(
+    const std::vector<ConstraintPoint>& pts) const {
+  const ChainMpcConfig& c = config_;
   const int np = static_cast<int>(pts.size());
-  // Intersample rows for a: between two consecutive points (gap h, constant
-  // snap) a(tau) peaks inside only if j and s have opposite signs, and the
-  // peak is below a_i + j_i h/2; so |a_i + (h/2) j_i| <= a_max together with
-  // |a_i|, |a_{i+1}| <= a_max bounds a in continuous time. Added where the
-  // gap exceeds the fine spacing (the fine points are the executed ticks).
   std::vector<std::pair<int, double>> a_rows;  // (point, h/2)
   if (c.intersample_acceleration_rows) {
     const double fine = c.fine_constraint_spacing_s > 0.0 ? c.fine_constraint_spacing_s : 0.0;
@@ -179,12 +195,20 @@ Status ChainMpc::build() {
       if (h > fine + 1e-9) a_rows.push_back({i, 0.5 * h});
     }
   }
+  return a_rows;
+}
+
+Eigen::MatrixXd ChainMpc::build_constraints(const std::vector<ConstraintPoint>& pts,
+                                            const std::vector<std::pair<int, double>>& a_rows,
+                                            std::vector<int>* group) {
+  const ChainMpcConfig& c = config_;
+  const int np = static_cast<int>(pts.size());
   const int na = static_cast<int>(a_rows.size());
   const int mc = 3 * np + na;
-  Eigen::MatrixXd C(mc, N);
+  Eigen::MatrixXd C(mc, N_);
   PhiC_.resize(mc, 4);
   limit_.resize(mc);
-  std::vector<int> group(mc);  // slack index 0..5: type (v, a, j) + 3 * far
+  group->assign(mc, 0);
   const double lim[3] = {c.v_max, c.a_max, c.j_max};
   auto far = [&](double t) { return t <= c.soft_near_until_s + 1e-9 ? 0 : 3; };
   for (int t = 0; t < 3; ++t) {
@@ -193,7 +217,7 @@ Status ChainMpc::build() {
       C.row(r) = pts[i].gam.row(1 + t);
       PhiC_.row(r) = pts[i].phi.row(1 + t);
       limit_(r) = lim[t];
-      group[r] = t + far(pts[i].t);
+      (*group)[r] = t + far(pts[i].t);
     }
   }
   for (int q = 0; q < na; ++q) {
@@ -203,22 +227,17 @@ Status ChainMpc::build() {
     C.row(r) = pts[i].gam.row(2) + ch * pts[i].gam.row(3);
     PhiC_.row(r) = pts[i].phi.row(2) + ch * pts[i].phi.row(3);
     limit_(r) = lim[1];
-    group[r] = 1 + far(pts[i].t);
+    (*group)[r] = 1 + far(pts[i].t);
   }
-  zmax_.resize(N);
-  for (int k = 0; k < N; ++k) zmax_(k) = c.s_max / sigma_[k];
+  return C;
+}
 
-  QpSettings qs;
-  qs.max_iterations = c.max_qp_iterations;
-  qs.primal_tolerance = c.qp_primal_tolerance;
-  Status s = hard_.setup(H, C, qs);
-  if (!s.ok()) return Status::Error(s.code, "mpc: hard QP setup: " + s.message);
-
-  // Softened problem: variables [z; e_near(v, a, j); e_far(v, a, j)].
+Status ChainMpc::setup_soft(const Eigen::MatrixXd& H, const Eigen::MatrixXd& C,
+                            const std::vector<int>& group, const Eigen::VectorXd& rho,
+                            const QpSettings& qs) {
+  const int N = N_;
+  const int mc = static_cast<int>(C.rows());
   const int ns = N + 6;
-  Eigen::VectorXd rho(6);
-  rho << c.soft_penalty_near, c.soft_penalty_near, c.soft_penalty_near, c.soft_penalty_far,
-      c.soft_penalty_far, c.soft_penalty_far;
   Eigen::MatrixXd Hs = Eigen::MatrixXd::Zero(ns, ns);
   Hs.topLeftCorner(N, N) = H;
   Hs.bottomRightCorner(6, 6).diagonal() = rho;
@@ -229,9 +248,12 @@ Status ChainMpc::build() {
     Cs.row(mc + r).head(N) = C.row(r);  // lower:  c z + e >= lo
     Cs(mc + r, N + group[r]) = 1.0;
   }
-  s = soft_.setup(Hs, Cs, qs);
-  if (!s.ok()) return Status::Error(s.code, "mpc: soft QP setup: " + s.message);
+  return soft_.setup(Hs, Cs, qs);
+}
 
+void ChainMpc::size_work_vectors(int mc, const Eigen::VectorXd& rho) {
+  const int N = N_;
+  const int ns = N + 6;
   g_.setZero(N);
   lb_ = -zmax_;
   ub_ = zmax_;
@@ -256,6 +278,43 @@ Status ChainMpc::build() {
   res_soft_.x.setZero(ns);
   res_soft_.y_box.setZero(ns);
   res_soft_.y_A.setZero(2 * mc);
+}
+
+Status ChainMpc::build() {
+  const ChainMpcConfig& c = config_;
+  const int N = N_;
+  build_prediction();
+  const Eigen::MatrixXd H = build_cost();
+  // Constraint points: every predicted state, plus intermediate points every
+  // fine_spacing_s up to fine_until_s and every medium_spacing_s up to
+  // medium_until_s (times from now), so that the part of the plan the next
+  // ticks execute is checked on (close to) their own 10 ms grid.
+  const std::vector<ConstraintPoint> pts = constraint_points();
+  // Intersample rows for a: between two consecutive points (gap h, constant
+  // snap) a(tau) peaks inside only if j and s have opposite signs, and the
+  // peak is below a_i + j_i h/2; so |a_i + (h/2) j_i| <= a_max together with
+  // |a_i|, |a_{i+1}| <= a_max bounds a in continuous time. Added where the
+  // gap exceeds the fine spacing (the fine points are the executed ticks).
+  const std::vector<std::pair<int, double>> a_rows = intersample_rows(pts);
+  std::vector<int> group;  // slack index 0..5: type (v, a, j) + 3 * far
+  const Eigen::MatrixXd C = build_constraints(pts, a_rows, &group);
+  const int mc = static_cast<int>(C.rows());
+  zmax_.resize(N);
+  for (int k = 0; k < N; ++k) zmax_(k) = c.s_max / sigma_[k];
+
+  QpSettings qs;
+  qs.max_iterations = c.max_qp_iterations;
+  qs.primal_tolerance = c.qp_primal_tolerance;
+  Status s = hard_.setup(H, C, qs);
+  if (!s.ok()) return Status::Error(s.code, "mpc: hard QP setup: " + s.message);
+
+  // Softened problem: variables [z; e_near(v, a, j); e_far(v, a, j)].
+  Eigen::VectorXd rho(6);
+  rho << c.soft_penalty_near, c.soft_penalty_near, c.soft_penalty_near, c.soft_penalty_far,
+      c.soft_penalty_far, c.soft_penalty_far;
+  s = setup_soft(H, C, group, rho, qs);
+  if (!s.ok()) return Status::Error(s.code, "mpc: soft QP setup: " + s.message);
+  size_work_vectors(mc, rho);
   return Status::Ok();
 }
 

@@ -61,6 +61,7 @@
 
 #include <Eigen/Core>
 
+#include <utility>
 #include <vector>
 
 namespace apfsim::control {
@@ -173,7 +174,44 @@ class ChainMpc {
   static Eigen::Vector4d input_vector(double h);
 
  private:
+  // A constraint point at time t from now: its state is phi x0 + gam z.
+  struct ConstraintPoint {
+    double t;
+    Eigen::Matrix4d phi;
+    Eigen::MatrixXd gam;  // 4 x N
+  };
+
+  // Builds the condensed model, the cost, the constraint rows and both QPs.
   Status build();
+  // Steps of build(), in order.
+  // Phi_ and Gamma_: predicted [p v a j] of every step from x0 and from z.
+  void build_prediction();
+  // Gx_, Fp_, Fv_ (gradient terms); returns the Hessian H (N x N, symmetrised).
+  Eigen::MatrixXd build_cost();
+  // Times of the predicted states from now, t_state[0] = 0 [s] (N + 1 values).
+  std::vector<double> state_times() const;
+  // The point tau [s] into step k (k >= 1), which starts at t0 [s] from now.
+  ConstraintPoint point_in_step(int k, double t0, double tau);
+  // Points every `spacing` [s] inside the steps 1.., up to `until` [s] from now.
+  void add_fine_points(const std::vector<double>& t_state, double spacing, double until,
+                       std::vector<ConstraintPoint>* pts);
+  // Medium-spacing points up to medium_constraint_until_s where the fine ones do not reach.
+  void add_medium_points(const std::vector<double>& t_state, std::vector<ConstraintPoint>* pts);
+  // Every predicted state plus the fine and medium points, sorted by time.
+  std::vector<ConstraintPoint> constraint_points();
+  // (point, h/2) of the intersample acceleration rows (gaps wider than the fine spacing).
+  std::vector<std::pair<int, double>> intersample_rows(
+      const std::vector<ConstraintPoint>& pts) const;
+  // Constraint matrix C (mc x N) with PhiC_, limit_ and the slack group of every row.
+  Eigen::MatrixXd build_constraints(const std::vector<ConstraintPoint>& pts,
+                                    const std::vector<std::pair<int, double>>& a_rows,
+                                    std::vector<int>* group);
+  // Sets up the softened QP: variables [z; six slacks] with penalties rho.
+  Status setup_soft(const Eigen::MatrixXd& H, const Eigen::MatrixXd& C,
+                    const std::vector<int>& group, const Eigen::VectorXd& rho,
+                    const QpSettings& qs);
+  // Sizes the per-tick work vectors and the results (no tick allocates).
+  void size_work_vectors(int mc, const Eigen::VectorXd& rho);
   // Solves the QP for x0_, rp_ (and rv_): applied snap *u0, plan_z_ updated.
   Status solve(bool with_velocity, double* u0);
   // Governor, solve, state update; rp_ (and rv_) are filled.

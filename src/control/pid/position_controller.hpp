@@ -57,6 +57,25 @@ class PositionController {
   static Quat attitude_from_thrust(const Vec3& b3_W, double yaw_rad);
 
  private:
+  // Steps of update(), in order.
+  // Level attitude at hover thrust (m g) for a non-finite input.
+  void fallback_output(const TrajectoryPoint& setpoint, AttitudeTarget* out) const;
+  // Velocity error [m/s, W]: setpoint velocity + saturated P correction - measured.
+  Vec3 velocity_error(const VehicleState& state, const TrajectoryPoint& setpoint) const;
+  // D term: first-order low-pass of the measured acceleration [m/s^2, W].
+  void update_derivative(const Vec3& v_W_mps, double dt_s);
+  // I term with anti-windup: no integration outward while the output saturates.
+  void update_integral(const Vec3& e_v_W_mps, double dt_s);
+  // PID + feed-forward acceleration command, saturated [m/s^2, W]; flags saturation.
+  Vec3 acceleration_command(const TrajectoryPoint& setpoint, const Vec3& e_v_W_mps, bool* sat_xy,
+                            bool* sat_z) const;
+  // Desired force [N, W] with drag compensation, vertical floor, thrust and tilt limits.
+  Vec3 limited_force(const Vec3& a_cmd_W_mps2, const Vec3& v_W_mps, bool* sat_xy, bool* sat_z,
+                     bool* tilt_limited) const;
+  // Collective thrust on the current body z, desired attitude and jerk body-rate feed-forward.
+  void thrust_and_attitude(const Quat& q_WB, const TrajectoryPoint& setpoint, const Vec3& F_W_N,
+                           bool tilt_limited, AttitudeTarget* out) const;
+
   PositionControllerConfig config_;
   double mass_kg_ = 1.0;
   Vec3 drag_ = Vec3::Zero();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace apfsim::control {
 
@@ -230,75 +231,63 @@ void DenseQpSolver::finalize(const Eigen::VectorXd& g, QpResult* result) {
 
 // Per-solve messages are at most 15 characters: they fit std::string's small
 // buffer, so even failing solves do not allocate.
-Status DenseQpSolver::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
-                            const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
-                            const Eigen::VectorXd& uA, QpResult* result, bool warm_start) {
-  if (result == nullptr) {
-    return Status::Error(Status::Code::kInvalidInput, "qp: null result");
-  }
-  result->iterations = 0;
-  if (n_ == 0) {
-    result->status = Status::Error(Status::Code::kInvalidInput, "qp: not set up");
-    return result->status;
-  }
+Status DenseQpSolver::check_solve_inputs(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
+                                         const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
+                                         const Eigen::VectorXd& uA) const {
+  if (n_ == 0) return Status::Error(Status::Code::kInvalidInput, "qp: not set up");
   if (g.size() != n_ || lb.size() != n_ || ub.size() != n_ || lA.size() != mA_ ||
       uA.size() != mA_) {
-    result->status = Status::Error(Status::Code::kInvalidInput, "qp: bad sizes");
-    return result->status;
+    return Status::Error(Status::Code::kInvalidInput, "qp: bad sizes");
   }
   if (!g.allFinite() || !no_nan(lb) || !no_nan(ub) || !no_nan(lA) || !no_nan(uA)) {
-    result->status = Status::Error(Status::Code::kNonFinite, "qp: NaN input");
-    return result->status;
+    return Status::Error(Status::Code::kNonFinite, "qp: NaN input");
   }
   for (int i = 0; i < n_; ++i) {
-    if (lb(i) > ub(i)) {
-      result->status = Status::Error(Status::Code::kInfeasible, "qp: lb > ub");
-      return result->status;
-    }
+    if (lb(i) > ub(i)) return Status::Error(Status::Code::kInfeasible, "qp: lb > ub");
   }
   for (int i = 0; i < mA_; ++i) {
-    if (lA(i) > uA(i)) {
-      result->status = Status::Error(Status::Code::kInfeasible, "qp: lA > uA");
-      return result->status;
-    }
+    if (lA(i) > uA(i)) return Status::Error(Status::Code::kInfeasible, "qp: lA > uA");
   }
+  return Status::Ok();
+}
+
+void DenseQpSolver::set_bounds(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub,
+                               const Eigen::VectorXd& lA, const Eigen::VectorXd& uA) {
   lo_.head(n_) = lb;
   hi_.head(n_) = ub;
   lo_.tail(mA_) = lA.cwiseProduct(row_scale_A_);
   hi_.tail(mA_) = uA.cwiseProduct(row_scale_A_);
+}
 
-  int iterations = 0;
-  const int max_it = settings_.max_iterations;
-  const double tol = settings_.primal_tolerance;
-  const double dep_tol = settings_.dependency_tolerance;
-
-  x0_.noalias() = -Hinv_ * g;
-
+void DenseQpSolver::start_working_set(bool warm_start) {
   if (warm_start && factor_valid_) {
     // The working set of the previous solve is still factored (S depends on
     // W only): keep it, minus rows whose active side is now unbounded.
     for (int a = k_ - 1; a >= 0; --a) {
       if (!std::isfinite(beta(act_row_[a], act_side_[a]))) remove_active(a);
     }
-  } else {
-    for (int a = 0; a < k_; ++a) in_active_[act_row_[a]] = 0;
-    k_ = 0;
-    if (warm_start) {
-      // Factor the given working set (skipping invalid or dependent rows).
-      const int m = n_ + mA_;
-      for (const ActiveRow& w : warm_) {
-        if (k_ >= n_) break;
-        if (w.row < 0 || w.row >= m || (w.side != 1 && w.side != -1)) continue;
-        if (in_active_[w.row]) continue;
-        if (!std::isfinite(beta(w.row, w.side))) continue;
-        double gpp = 0.0;
-        const double curv = compute_add_direction(w.row, w.side, &gpp);
-        if (!(curv > dep_tol * gpp)) continue;
-        append_active(w.row, w.side, curv, 0.0);
-      }
-    }
+    return;
   }
-  // Make the start dual feasible: drop the most negative multiplier until none is.
+  for (int a = 0; a < k_; ++a) in_active_[act_row_[a]] = 0;
+  k_ = 0;
+  if (!warm_start) return;
+  // Factor the given working set (skipping invalid or dependent rows).
+  const double dep_tol = settings_.dependency_tolerance;
+  const int m = n_ + mA_;
+  for (const ActiveRow& w : warm_) {
+    if (k_ >= n_) break;
+    if (w.row < 0 || w.row >= m || (w.side != 1 && w.side != -1)) continue;
+    if (in_active_[w.row]) continue;
+    if (!std::isfinite(beta(w.row, w.side))) continue;
+    double gpp = 0.0;
+    const double curv = compute_add_direction(w.row, w.side, &gpp);
+    if (!(curv > dep_tol * gpp)) continue;
+    append_active(w.row, w.side, curv, 0.0);
+  }
+}
+
+int DenseQpSolver::make_dual_feasible() {
+  int drops = 0;
   while (k_ > 0) {
     solve_working_set_eqp();
     int worst = -1;
@@ -311,111 +300,152 @@ Status DenseQpSolver::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
     }
     if (worst < 0) break;
     remove_active(worst);
-    ++iterations;
+    ++drops;
   }
   if (k_ == 0) x_ = x0_;
+  return drops;
+}
 
-  Status status = Status::Ok();
-  bool done = false;
-  while (!done) {
-    // Most violated row outside the working set (rows are unit-norm).
-    if (mA_ > 0) sA_.noalias() = A_ * x_;
+bool DenseQpSolver::most_violated_row(int* row, int* side) {
+  if (mA_ > 0) sA_.noalias() = A_ * x_;
+  const double tol = settings_.primal_tolerance;
+  int p = -1;
+  int sp = 0;
+  double best = 0.0;
+  const bool rel = settings_.select_relative_to_range;
+  for (int i = 0; i < n_ + mA_; ++i) {
+    if (in_active_[i]) continue;
+    const double si = i < n_ ? x_(i) : sA_(i - n_);
+    const double up = si - hi_(i);
+    const double dn = lo_(i) - si;
+    if (up <= tol && dn <= tol) continue;
+    double w = 1.0;
+    if (rel) {
+      const double range = hi_(i) - lo_(i);
+      if (std::isfinite(range)) w = 1.0 / std::max(range, 1e-9);
+    }
+    if (up > tol && up * w > best) {
+      best = up * w;
+      p = i;
+      sp = 1;
+    } else if (dn > tol && dn * w > best) {
+      best = dn * w;
+      p = i;
+      sp = -1;
+    }
+  }
+  *row = p;
+  *side = sp;
+  return p >= 0;
+}
+
+int DenseQpSolver::blocking_working_row(double* t2) const {
+  *t2 = kInf;
+  int drop = -1;
+  for (int a = 0; a < k_; ++a) {
+    if (r_(a) > 1e-12) {
+      const double ratio = mu_(a) / r_(a);
+      if (ratio < *t2) {
+        *t2 = ratio;
+        drop = a;
+      }
+    }
+  }
+  return drop;
+}
+
+void DenseQpSolver::take_step(bool primal, double t) {
+  if (primal) {
+    // z = -(m_p - M_W r)
+    z_ = -mp_;
+    for (int a = 0; a < k_; ++a) {
+      z_.noalias() += (r_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
+    }
+    x_.noalias() += t * z_;
+  }
+  for (int a = 0; a < k_; ++a) mu_(a) = std::max(0.0, mu_(a) - t * r_(a));
+}
+
+Status DenseQpSolver::add_violated_row(int p, int sp, int* iterations) {
+  const int max_it = settings_.max_iterations;
+  const double dep_tol = settings_.dependency_tolerance;
+  double mu_p = 0.0;
+  while (true) {
+    double gpp = 0.0;
+    const double curv = compute_add_direction(p, sp, &gpp);
+    const double viol = static_cast<double>(sp) * row_dot(p, x_) - beta(p, sp);
+    const bool dependent = !(curv > dep_tol * gpp) || k_ >= n_;
+    const double t1 = dependent ? kInf : std::max(0.0, viol) / curv;
+    double t2 = kInf;
+    const int drop = blocking_working_row(&t2);
+    if (!std::isfinite(t1) && drop < 0) {
+      return Status::Error(Status::Code::kInfeasible, "qp: infeasible");
+    }
+    const bool full = t1 <= t2;
+    const double t = full ? t1 : t2;
+    take_step(!dependent, t);
+    mu_p += t;
+    ++*iterations;
+    if (full) {
+      append_active(p, sp, curv, mu_p);
+      return Status::Ok();
+    }
+    remove_active(drop);
+    if (*iterations >= max_it) {
+      return Status::Error(Status::Code::kNotConverged, "qp: iter limit");
+    }
+  }
+}
+
+Status DenseQpSolver::primal_iterations(int* iterations) {
+  while (true) {
     int p = -1;
     int sp = 0;
-    double best = 0.0;
-    const bool rel = settings_.select_relative_to_range;
-    for (int i = 0; i < n_ + mA_; ++i) {
-      if (in_active_[i]) continue;
-      const double si = i < n_ ? x_(i) : sA_(i - n_);
-      const double up = si - hi_(i);
-      const double dn = lo_(i) - si;
-      if (up <= tol && dn <= tol) continue;
-      double w = 1.0;
-      if (rel) {
-        const double range = hi_(i) - lo_(i);
-        if (std::isfinite(range)) w = 1.0 / std::max(range, 1e-9);
-      }
-      if (up > tol && up * w > best) {
-        best = up * w;
-        p = i;
-        sp = 1;
-      } else if (dn > tol && dn * w > best) {
-        best = dn * w;
-        p = i;
-        sp = -1;
-      }
+    if (!most_violated_row(&p, &sp)) return Status::Ok();  // primal feasible: optimal
+    if (!x_.allFinite()) return Status::Error(Status::Code::kNonFinite, "qp: not finite");
+    if (*iterations >= settings_.max_iterations) {
+      return Status::Error(Status::Code::kNotConverged, "qp: iter limit");
     }
-    if (p < 0) break;  // primal feasible: optimal
-    if (!x_.allFinite()) {
-      status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
-      break;
-    }
-    if (iterations >= max_it) {
-      status = Status::Error(Status::Code::kNotConverged, "qp: iter limit");
-      break;
-    }
-
-    // Add (p, sp), possibly after dropping working rows (partial steps).
-    double mu_p = 0.0;
-    while (true) {
-      double gpp = 0.0;
-      const double curv = compute_add_direction(p, sp, &gpp);
-      const double viol = static_cast<double>(sp) * row_dot(p, x_) - beta(p, sp);
-      const bool dependent = !(curv > dep_tol * gpp) || k_ >= n_;
-      const double t1 = dependent ? kInf : std::max(0.0, viol) / curv;
-      double t2 = kInf;
-      int drop = -1;
-      for (int a = 0; a < k_; ++a) {
-        if (r_(a) > 1e-12) {
-          const double ratio = mu_(a) / r_(a);
-          if (ratio < t2) {
-            t2 = ratio;
-            drop = a;
-          }
-        }
-      }
-      if (!std::isfinite(t1) && drop < 0) {
-        status = Status::Error(Status::Code::kInfeasible, "qp: infeasible");
-        done = true;
-        break;
-      }
-      const bool full = t1 <= t2;
-      const double t = full ? t1 : t2;
-      if (!dependent) {
-        // z = -(m_p - M_W r)
-        z_ = -mp_;
-        for (int a = 0; a < k_; ++a) {
-          z_.noalias() += (r_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
-        }
-        x_.noalias() += t * z_;
-      }
-      for (int a = 0; a < k_; ++a) mu_(a) = std::max(0.0, mu_(a) - t * r_(a));
-      mu_p += t;
-      ++iterations;
-      if (full) {
-        append_active(p, sp, curv, mu_p);
-        break;
-      }
-      remove_active(drop);
-      if (iterations >= max_it) {
-        status = Status::Error(Status::Code::kNotConverged, "qp: iter limit");
-        done = true;
-        break;
-      }
-    }
+    Status status = add_violated_row(p, sp, iterations);
+    if (!status.ok()) return status;
   }
+}
 
-  if (status.ok()) {
-    // Clean recomputation of the multipliers and x from the final working set,
-    // then iterative refinement of the KKT system with the exact H (the cached
-    // inverse carries an error of order cond(H) * eps).
-    solve_working_set_eqp();
-    for (int it = 0; it < settings_.refinement_steps; ++it) refine_working_set_eqp(g);
-    if (!x_.allFinite()) status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
-  }
+void DenseQpSolver::polish(const Eigen::VectorXd& g, Status* status) {
+  // Clean recomputation of the multipliers and x from the final working set,
+  // then iterative refinement of the KKT system with the exact H (the cached
+  // inverse carries an error of order cond(H) * eps).
+  solve_working_set_eqp();
+  for (int it = 0; it < settings_.refinement_steps; ++it) refine_working_set_eqp(g);
+  if (!x_.allFinite()) *status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
+}
+
+void DenseQpSolver::store_working_set() {
   warm_.clear();
   for (int a = 0; a < k_; ++a) warm_.push_back(ActiveRow{act_row_[a], act_side_[a]});
   factor_valid_ = true;
+}
+
+Status DenseQpSolver::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
+                            const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
+                            const Eigen::VectorXd& uA, QpResult* result, bool warm_start) {
+  if (result == nullptr) {
+    return Status::Error(Status::Code::kInvalidInput, "qp: null result");
+  }
+  result->iterations = 0;
+  Status bad = check_solve_inputs(g, lb, ub, lA, uA);
+  if (!bad.ok()) {
+    result->status = std::move(bad);
+    return result->status;
+  }
+  set_bounds(lb, ub, lA, uA);
+  x0_.noalias() = -Hinv_ * g;
+  start_working_set(warm_start);
+  // Make the start dual feasible, then add violated rows until none is left.
+  int iterations = make_dual_feasible();
+  Status status = primal_iterations(&iterations);
+  if (status.ok()) polish(g, &status);
+  store_working_set();
   finalize(g, result);
   result->iterations = iterations;
   result->status = status;

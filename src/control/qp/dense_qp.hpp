@@ -123,6 +123,33 @@ class DenseQpSolver {
   void refine_working_set_eqp(const Eigen::VectorXd& g);
   void finalize(const Eigen::VectorXd& g, QpResult* result);
 
+  // Steps of solve(), in order.
+  // Sizes, NaN and lb <= ub / lA <= uA checks of the solve inputs.
+  Status check_solve_inputs(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
+                            const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
+                            const Eigen::VectorXd& uA) const;
+  // lo_ / hi_ from the bounds (general rows scaled by 1/||A_i||).
+  void set_bounds(const Eigen::VectorXd& lb, const Eigen::VectorXd& ub, const Eigen::VectorXd& lA,
+                  const Eigen::VectorXd& uA);
+  // Initial working set: the kept factor, the factored warm_ rows, or empty.
+  void start_working_set(bool warm_start);
+  // Drops the most negative multiplier until none is; x_ set. Returns the drops.
+  int make_dual_feasible();
+  // Most violated row outside the working set (rows are unit-norm); false if none.
+  bool most_violated_row(int* row, int* side);
+  // Ratio test over the working set: index to drop (-1 if none), step *t2.
+  int blocking_working_row(double* t2) const;
+  // Step of length t: x along z = -(m_p - M_W r) if primal, mu down by t r.
+  void take_step(bool primal, double t);
+  // Adds (p, sp), possibly after dropping working rows (partial steps).
+  Status add_violated_row(int p, int sp, int* iterations);
+  // The primal loop: adds violated rows until x is feasible (optimal).
+  Status primal_iterations(int* iterations);
+  // Clean recomputation of mu and x from the final working set, then refinement.
+  void polish(const Eigen::VectorXd& g, Status* status);
+  // Keeps the final working set as the next warm start (factor still valid).
+  void store_working_set();
+
   QpSettings settings_;
   int n_ = 0;
   int mA_ = 0;

@@ -43,16 +43,18 @@ struct Stage {
   void add_slab(double alpha, double beta, double a) {
     if (std::abs(alpha) > kAlphaZero) {
       const double inv = 1.0 / alpha;
-      const double p = std::abs(a * inv), q = beta * inv;
+      const double p = std::abs(a * inv), q = beta * inv, minus_p = -p;
+      // Named values: push_back(const T&) always inlines; push_back(T&&) may not.
       up_p.push_back(p), up_q.push_back(q);
-      lo_p.push_back(-p), lo_q.push_back(q);
+      lo_p.push_back(minus_p), lo_q.push_back(q);
     } else if (beta != 0.0) {
       x_hi = std::min(x_hi, a / std::abs(beta));
     }
   }
   // alpha u + x <= h with alpha > 0 (velocity bound inside the interval).
   void add_upper(double alpha, double h) {
-    up_p.push_back(h / alpha), up_q.push_back(1.0 / alpha);
+    const double p = h / alpha, q = 1.0 / alpha;
+    up_p.push_back(p), up_q.push_back(q);
   }
 };
 
@@ -167,10 +169,9 @@ Status validate_limits(const AxisLimits& limits) {
   return Status::Ok();
 }
 
-}  // namespace
-
-Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, const ToppraOptions& options,
-                         Trajectory* out) {
+// Output pointer, path, limits and grid size of plan_time_optimal.
+Status validate_inputs(const CubicSplinePath& path, const AxisLimits& limits, const ToppraOptions& options,
+                       const Trajectory* out) {
   if (out == nullptr) return Status::Error(Status::Code::kInvalidInput, "plan_time_optimal: null output");
   if (path.empty()) return Status::Error(Status::Code::kInvalidInput, "plan_time_optimal: empty path");
   Status st = validate_limits(limits);
@@ -179,111 +180,140 @@ Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, 
     return Status::Error(Status::Code::kInvalidInput, "plan_time_optimal: grid_intervals must be in [2, 1e7], got " +
                                                           std::to_string(options.grid_intervals));
   }
+  return Status::Ok();
+}
 
-  const double L = path.length_m();
-  if (path.num_segments() == 0 || !(L > 0.0)) {
-    *out = Trajectory::from_grid(path, {0.0}, {0.0}, {}, {0.0});
-    return Status::Ok();
+// Velocity bound on x = sd^2 where the path tangent is d1: min_j (v_j / |q'_j|)^2 [m^2/s^2].
+double velocity_bound(const Vec3& d1, const AxisLimits& limits) {
+  double x = kHuge;
+  for (int j = 0; j < 3; ++j) {
+    const double d = std::abs(d1[j]);
+    const double v = limits.v_max_mps[j];
+    if (d * kHuge > v) x = std::min(x, (v / d) * (v / d));
   }
+  return x;
+}
 
-  const int N = options.grid_intervals;
-  const size_t n1 = static_cast<size_t>(N) + 1;
-  const double ds = L / N;
-
-  // Velocity bound on x: min_j (v_j / |q'_j|)^2.
-  auto velocity_bound = [&](const Vec3& d1) {
-    double x = kHuge;
-    for (int j = 0; j < 3; ++j) {
-      const double d = std::abs(d1[j]);
-      const double v = limits.v_max_mps[j];
-      if (d * kHuge > v) x = std::min(x, (v / d) * (v / d));
-    }
-    return x;
-  };
-
-  std::vector<double> s(n1);
-  std::vector<Vec3> dq(n1), ddq(n1);
-  std::vector<double> xv(n1);
-  for (size_t i = 0; i < n1; ++i) {
-    s[i] = (i + 1 == n1) ? L : static_cast<double>(i) * ds;
-    path.eval(s[i], nullptr, &dq[i], &ddq[i]);
-    xv[i] = velocity_bound(dq[i]);
-  }
-
-  // Extra constraint points strictly inside the intervals (see toppra.hpp):
-  // the midpoint of every interval (velocity and acceleration), its quarter
-  // points (velocity only), every interior spline knot, and 7 evenly spaced
-  // points in every spline segment shorter than 8 ds.
-  // extra[extra_begin[i] .. extra_begin[i + 1]) belong to interval i.
-  std::vector<double> special;  // knots and short-segment points, sorted
-  {
-    const std::vector<double>& kn = path.knots_m();
-    for (size_t k = 0; k + 1 < kn.size(); ++k) {
-      if (k > 0) special.push_back(kn[k]);
-      const double h = kn[k + 1] - kn[k];
-      if (h < 8.0 * ds) {
-        for (int m = 1; m < 8; ++m) special.push_back(kn[k] + h * m / 8.0);
-      }
-    }
-  }
+// The uniform grid with the path data at its points and the extra points
+// strictly inside its intervals: extra[extra_begin[i] .. extra_begin[i + 1])
+// belong to interval i.
+struct Grid {
+  double ds = 0.0;                // interval length [m]
+  std::vector<double> s;          // arc length of grid point i [m]
+  std::vector<Vec3> dq, ddq;      // q'(s_i) [-], q''(s_i) [1/m]
+  std::vector<double> xv;         // velocity bound on x at s_i [m^2/s^2]
   std::vector<ExtraPoint> extra;
-  extra.reserve(3 * n1 + special.size());
-  std::vector<int> extra_begin(n1, 0);
-  auto add_extra = [&](size_t i, double sp, bool accel) {
-    ExtraPoint e;
-    e.accel = accel;
-    e.delta = sp - s[i];
-    path.eval(sp, nullptr, &e.dq, &e.ddq);
-    e.xv = velocity_bound(e.dq);
-    extra.push_back(e);
-  };
+  std::vector<int> extra_begin;
+};
+
+// Grid points s_i = i ds (the last one exactly L), their path derivatives and velocity bounds.
+void sample_grid(const CubicSplinePath& path, const AxisLimits& limits, double L, int N, Grid* g) {
+  const size_t n1 = static_cast<size_t>(N) + 1;
+  g->ds = L / N;
+  g->s.resize(n1);
+  g->dq.resize(n1);
+  g->ddq.resize(n1);
+  g->xv.resize(n1);
+  for (size_t i = 0; i < n1; ++i) {
+    g->s[i] = (i + 1 == n1) ? L : static_cast<double>(i) * g->ds;
+    path.eval(g->s[i], nullptr, &g->dq[i], &g->ddq[i]);
+    g->xv[i] = velocity_bound(g->dq[i], limits);
+  }
+}
+
+// Interior spline knots and 7 evenly spaced points of every segment shorter than 8 ds [m], sorted.
+std::vector<double> special_points(const CubicSplinePath& path, double ds) {
+  std::vector<double> special;
+  const std::vector<double>& kn = path.knots_m();
+  for (size_t k = 0; k + 1 < kn.size(); ++k) {
+    if (k > 0) special.push_back(kn[k]);
+    const double h = kn[k + 1] - kn[k];
+    if (h < 8.0 * ds) {
+      for (int m = 1; m < 8; ++m) special.push_back(kn[k] + h * m / 8.0);
+    }
+  }
+  return special;
+}
+
+// Appends the extra point at arc length sp [m] inside interval i.
+void add_extra(const CubicSplinePath& path, const AxisLimits& limits, size_t i, double sp, bool accel, Grid* g) {
+  ExtraPoint e;
+  e.accel = accel;
+  e.delta = sp - g->s[i];
+  path.eval(sp, nullptr, &e.dq, &e.ddq);
+  e.xv = velocity_bound(e.dq, limits);
+  g->extra.push_back(e);
+}
+
+// Extra constraint points strictly inside the intervals (see toppra.hpp):
+// the midpoint of every interval (velocity and acceleration), its quarter
+// points (velocity only), every interior spline knot, and 7 evenly spaced
+// points in every spline segment shorter than 8 ds.
+void add_extra_points(const CubicSplinePath& path, const AxisLimits& limits, const ToppraOptions& options,
+                      Grid* g) {
+  const std::vector<double>& s = g->s;
+  const size_t n1 = s.size();
+  const double ds = g->ds;
+  std::vector<double> special = special_points(path, ds);
+  g->extra.reserve(3 * n1 + special.size());
+  g->extra_begin.assign(n1, 0);
   if (!options.interior_points) special.clear();
   size_t next_special = 0;
   for (size_t i = 0; i + 1 < n1; ++i) {
-    extra_begin[i] = static_cast<int>(extra.size());
+    g->extra_begin[i] = static_cast<int>(g->extra.size());
     if (!options.interior_points) continue;
-    add_extra(i, 0.5 * (s[i] + s[i + 1]), true);
-    add_extra(i, 0.75 * s[i] + 0.25 * s[i + 1], false);
-    add_extra(i, 0.25 * s[i] + 0.75 * s[i + 1], false);
+    add_extra(path, limits, i, 0.5 * (s[i] + s[i + 1]), true, g);
+    add_extra(path, limits, i, 0.75 * s[i] + 0.25 * s[i + 1], false, g);
+    add_extra(path, limits, i, 0.25 * s[i] + 0.75 * s[i + 1], false, g);
     while (next_special < special.size() && special[next_special] < s[i + 1]) {
       const double sp = special[next_special++];
-      if (sp > s[i] && std::abs(sp - 0.5 * (s[i] + s[i + 1])) > 1e-12 * ds) add_extra(i, sp, true);
+      if (sp > s[i] && std::abs(sp - 0.5 * (s[i] + s[i + 1])) > 1e-12 * ds) add_extra(path, limits, i, sp, true, g);
     }
   }
-  extra_begin[n1 - 1] = static_cast<int>(extra.size());
+  g->extra_begin[n1 - 1] = static_cast<int>(g->extra.size());
+}
 
-  Stage stage;
-  stage.reserve(64);
-  auto build_stage = [&](size_t i) {
-    stage.begin(xv[i]);
-    add_accel_point(dq[i], ddq[i], 0.0, limits.a_max_mps2, &stage);         // at s_i
-    add_accel_point(dq[i + 1], ddq[i + 1], ds, limits.a_max_mps2, &stage);  // at s_{i+1}
-    for (int k = extra_begin[i]; k < extra_begin[i + 1]; ++k) {
-      const ExtraPoint& e = extra[static_cast<size_t>(k)];
-      if (e.accel) add_accel_point(e.dq, e.ddq, e.delta, limits.a_max_mps2, &stage);
-      stage.add_upper(2.0 * e.delta, e.xv);  // x(s) = x + 2 delta u <= xv(s)
-    }
-  };
+// The static half-planes of stage i (all but the reach constraint) into *stage.
+void build_stage(const Grid& g, const AxisLimits& limits, size_t i, Stage* stage) {
+  stage->begin(g.xv[i]);
+  add_accel_point(g.dq[i], g.ddq[i], 0.0, limits.a_max_mps2, stage);             // at s_i
+  add_accel_point(g.dq[i + 1], g.ddq[i + 1], g.ds, limits.a_max_mps2, stage);  // at s_{i+1}
+  for (int k = g.extra_begin[i]; k < g.extra_begin[i + 1]; ++k) {
+    const ExtraPoint& e = g.extra[static_cast<size_t>(k)];
+    if (e.accel) add_accel_point(e.dq, e.ddq, e.delta, limits.a_max_mps2, stage);
+    stage->add_upper(2.0 * e.delta, e.xv);  // x(s) = x + 2 delta u <= xv(s)
+  }
+}
 
-  // Backward pass: controllable sets K_i = [0, xmax_i], K_N = {0}.
-  std::vector<double> xmax(n1);
+// Backward pass: controllable sets K_i = [0, xmax_i] [m^2/s^2], K_N = {0}.
+Status backward_pass(const Grid& g, const AxisLimits& limits, Stage* stage, std::vector<double>* xmax_out) {
+  const size_t n1 = g.s.size();
+  std::vector<double>& xmax = *xmax_out;
+  xmax.resize(n1);
   xmax[n1 - 1] = 0.0;
   for (size_t i = n1 - 1; i-- > 0;) {
-    build_stage(i);
-    xmax[i] = controllable_xmax(view(stage, ds, xmax[i + 1]));
+    build_stage(g, limits, i, stage);
+    xmax[i] = controllable_xmax(view(*stage, g.ds, xmax[i + 1]));
     if (!std::isfinite(xmax[i])) {
       return Status::Error(Status::Code::kNonFinite,
                            "plan_time_optimal: non-finite controllable set at grid point " + std::to_string(i));
     }
   }
+  return Status::Ok();
+}
 
-  // Forward greedy pass: x_0 = 0, the largest u keeping x_{i+1} in K_{i+1}.
-  std::vector<double> x(n1);
+// Forward greedy pass: x_0 = 0, the largest u keeping x_{i+1} in K_{i+1}; x = sd^2 [m^2/s^2].
+Status forward_pass(const Grid& g, const AxisLimits& limits, const std::vector<double>& xmax, Stage* stage,
+                    std::vector<double>* x_out) {
+  const size_t n1 = g.s.size();
+  const double ds = g.ds;
+  std::vector<double>& x = *x_out;
+  x.resize(n1);
   x[0] = 0.0;
   for (size_t i = 0; i + 1 < n1; ++i) {
-    build_stage(i);
+    build_stage(g, limits, i, stage);
     StageView::Line active{};
-    const double u = view(stage, ds, xmax[i + 1]).upper_at(x[i], &active);
+    const double u = view(*stage, ds, xmax[i + 1]).upper_at(x[i], &active);
     const double xn = std::clamp(x[i] + 2.0 * ds * u, 0.0, xmax[i + 1]);
     if (!std::isfinite(xn)) {
       return Status::Error(Status::Code::kNonFinite,
@@ -292,9 +322,19 @@ Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, 
     x[i + 1] = xn;
   }
   x[n1 - 1] = 0.0;
+  return Status::Ok();
+}
 
-  // Time stamps; u recomputed from the final x so that s(t) hits the grid.
-  std::vector<double> sd(n1), u(n1 - 1), t(n1);
+// Path speed sd [m/s], time stamps t [s]; u [m/s^2] recomputed from the final x so that s(t) hits the grid.
+Status time_stamps(const std::vector<double>& s, const std::vector<double>& x, std::vector<double>* sd_out,
+                   std::vector<double>* u_out, std::vector<double>* t_out) {
+  const size_t n1 = s.size();
+  std::vector<double>& sd = *sd_out;
+  std::vector<double>& u = *u_out;
+  std::vector<double>& t = *t_out;
+  sd.resize(n1);
+  u.resize(n1 - 1);
+  t.resize(n1);
   for (size_t i = 0; i < n1; ++i) sd[i] = std::sqrt(x[i]);
   t[0] = 0.0;
   for (size_t i = 0; i + 1 < n1; ++i) {
@@ -308,7 +348,38 @@ Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, 
     t[i + 1] = t[i] + 2.0 * h / sum;
     u[i] = (x[i + 1] - x[i]) / (2.0 * h);
   }
-  *out = Trajectory::from_grid(path, std::move(s), std::move(sd), std::move(u), std::move(t));
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, const ToppraOptions& options,
+                         Trajectory* out) {
+  Status st = validate_inputs(path, limits, options, out);
+  if (!st.ok()) return st;
+
+  const double L = path.length_m();
+  if (path.num_segments() == 0 || !(L > 0.0)) {
+    *out = Trajectory::from_grid(path, {0.0}, {0.0}, {}, {0.0});
+    return Status::Ok();
+  }
+
+  Grid grid;
+  sample_grid(path, limits, L, options.grid_intervals, &grid);
+  add_extra_points(path, limits, options, &grid);
+
+  Stage stage;  // one buffer for every stage of both passes
+  stage.reserve(64);
+  std::vector<double> xmax, x;
+  st = backward_pass(grid, limits, &stage, &xmax);
+  if (!st.ok()) return st;
+  st = forward_pass(grid, limits, xmax, &stage, &x);
+  if (!st.ok()) return st;
+
+  std::vector<double> sd, u, t;
+  st = time_stamps(grid.s, x, &sd, &u, &t);
+  if (!st.ok()) return st;
+  *out = Trajectory::from_grid(path, std::move(grid.s), std::move(sd), std::move(u), std::move(t));
   return Status::Ok();
 }
 
