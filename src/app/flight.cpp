@@ -147,6 +147,9 @@ class FlightLoop {
   // The forces at the point the cloud is seen from (or the centre of mass,
   // apf.evaluate_at), the supervisor's switch and the MPC reference.
   bool supervise(double t, const VehicleState& x, bool fault_now, LogRow* row);
+  // apf.lookahead_s (an extension): each tracked cluster moved along its
+  // estimated velocity by the look-ahead.
+  std::vector<PerceivedObstacle> looked_ahead() const;
   void log_tick(long k, double t, const VehicleState& x, const TrajectoryPoint& planned, bool active,
                 const Status& mpc_status, LogRow* row);
   // Diverged, reached the goal, interrupted, or out of time: kStop.
@@ -270,7 +273,23 @@ void FlightLoop::perceive(long k, double t, const VehicleState& x) {
   obstacles_ = sensing_->scan(p_lidar, R_WB * R_BS_, t);
   perception_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (options_.on_cloud) options_.on_cloud(sum_.scans, t, sensing_->last_scan().points_W_m);
+  for (const perception::Track& tr : sensing_->tracks()) {
+    if (tr.misses == 0) out_->track_log.push_back({t, tr.id, tr.p_W_m, tr.v_W_mps, tr.points});
+  }
   ++sum_.scans;
+}
+
+std::vector<PerceivedObstacle> FlightLoop::looked_ahead() const {
+  std::vector<PerceivedObstacle> out = obstacles_;
+  for (PerceivedObstacle& o : out) {
+    if (o.track < 0) continue;
+    const Vec3 shift = s_.apf.lookahead_s * o.velocity_W_mps;
+    o.centroid_W_m += shift;
+    o.nearest_W_m += shift;
+    o.min_W_m += shift;
+    o.max_W_m += shift;
+  }
+  return out;
 }
 
 bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogRow* row) {
@@ -279,7 +298,8 @@ bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogR
   const Vec3 q_apf = s_.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
                          ? x.p_W_m
                          : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle_.params.p_B_lidar_m);
-  const planning::ApfForces f = planning::compute_repulsive_forces(q_apf, phi, obstacles_, apf_);
+  const planning::ApfForces f =
+      planning::compute_repulsive_forces(q_apf, phi, s_.apf.lookahead_s > 0.0 ? looked_ahead() : obstacles_, apf_);
   row->f_rt = f.f_rt;
   row->f_rr = f.f_rr;
   row->f_t = f.f_t;

@@ -70,6 +70,15 @@ struct ObstacleSample {
 };
 constexpr double kObstacleLogRate_hz = 10.0;
 
+// One row of tracks.csv: a track updated by a cluster of the scan at t_s.
+struct TrackSample {
+  double t_s = 0;
+  int track = 0;
+  Vec3 c_W_m = Vec3::Zero();    // filtered centroid
+  Vec3 v_W_mps = Vec3::Zero();  // estimated velocity
+  int points = 0;
+};
+
 struct RunResult {
   RunSummary summary;
   std::vector<LogRow> log;
@@ -78,6 +87,7 @@ struct RunResult {
   std::vector<Eigen::Isometry3d> pose_history;        // 1 Hz, for renders
   std::vector<Eigen::Vector3f> last_cloud;            // last LiDAR scan (world)
   std::vector<ObstacleSample> obstacle_log;           // 10 Hz, moving obstacles only
+  std::vector<TrackSample> track_log;                 // every scan, the tracks it updated
   double resolved_time_limit_s = 0;
 };
 
@@ -113,6 +123,8 @@ std::string log_csv_header();
 std::string log_csv_row(const LogRow& r);
 // obstacles.csv: header t_s,obstacle,x_m,y_m,z_m, one row per sample.
 std::string obstacles_csv(const std::vector<ObstacleSample>& rows);
+// tracks.csv: header t_s,track,cx_m,cy_m,cz_m,vx_mps,vy_mps,vz_mps,points.
+std::string tracks_csv(const std::vector<TrackSample>& rows);
 // summary.json: app/summary_json.hpp.
 
 }  // namespace apfsim::app

@@ -39,6 +39,15 @@ std::string obstacles_csv(const std::vector<ObstacleSample>& rows) {
   return csv;
 }
 
+std::string tracks_csv(const std::vector<TrackSample>& rows) {
+  std::string csv = "t_s,track,cx_m,cy_m,cz_m,vx_mps,vy_mps,vz_mps,points\n";
+  for (const TrackSample& r : rows) {
+    csv += fmt::format("{:.2f},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", r.t_s, r.track, r.c_W_m.x(),
+                       r.c_W_m.y(), r.c_W_m.z(), r.v_W_mps.x(), r.v_W_mps.y(), r.v_W_mps.z(), r.points);
+  }
+  return csv;
+}
+
 std::string log_csv_row(const LogRow& r) {
   std::string s;
   s.reserve(400);

@@ -298,6 +298,7 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
   if (!r.obstacle_log.empty() && !write_file_atomic(dir + "/obstacles.csv", obstacles_csv(r.obstacle_log), error)) {
     return false;
   }
+  if (s.sensor.enabled && !write_file_atomic(dir + "/tracks.csv", tracks_csv(r.track_log), error)) return false;
   if (render.enabled) {
     std::vector<Vec3> planned;
     for (size_t i = 0; i < r.planned_samples.size(); i += 10) planned.push_back(r.planned_samples[i].p_W_m);

@@ -32,6 +32,7 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
   }
   sensing->clustering_ = clustering_config(s);
   sensing->backend_ = s.perception.backend;
+  sensing->tracker_ = perception::ClusterTracker(s.perception.tracking);
   // The sensor's noise stream is its own, derived from the scenario seed.
   sensing->rng_.seed(s.seed * 0x9E3779B97F4A7C15ULL + 0x5EED);
   *out = std::move(sensing);
@@ -42,6 +43,7 @@ const std::vector<PerceivedObstacle>& Sensing::scan(const Vec3& p_W_m, const Mat
   lidar_->caster().set_time(t_s);
   lidar_->scan(p_W_m, R_WS, &rng_, &scan_);
   obstacles_ = perception::cluster(scan_.points_W_m, p_W_m, clustering_, backend_);
+  tracker_.update(t_s, &obstacles_);
   return obstacles_;
 }
 

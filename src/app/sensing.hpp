@@ -4,6 +4,7 @@
 
 #include "core/geometry.hpp"
 #include "perception/clustering.hpp"
+#include "perception/tracking.hpp"
 #include "scenario/scenario.hpp"
 #include "sim/lidar/lidar.hpp"
 #include "sim/physics_world.hpp"
@@ -29,6 +30,8 @@ class Sensing {
 
   const sim::LidarScan& last_scan() const { return scan_; }
   const std::vector<PerceivedObstacle>& obstacles() const { return obstacles_; }
+  // The tracks after the last scan (perception/tracking.hpp).
+  const std::vector<perception::Track>& tracks() const { return tracker_.tracks(); }
   double rate_hz() const { return lidar_->config().rate_hz; }
 
  private:
@@ -38,6 +41,7 @@ class Sensing {
   std::mt19937_64 rng_;
   sim::LidarScan scan_;
   std::vector<PerceivedObstacle> obstacles_;
+  perception::ClusterTracker tracker_;
 };
 
 }  // namespace apfsim::app

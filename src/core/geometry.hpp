@@ -72,6 +72,10 @@ struct PerceivedObstacle {
   Vec3 min_W_m = Vec3::Zero();       // axis-aligned bounding box
   Vec3 max_W_m = Vec3::Zero();
   int points = 0;
+  // From the cluster tracker (perception/tracking.hpp): the track this
+  // cluster updated (-1: untracked) and its estimated velocity.
+  int track = -1;
+  Vec3 velocity_W_mps = Vec3::Zero();
 };
 
 }  // namespace apfsim

@@ -7,7 +7,7 @@
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.10 REQUIRED COMPONENTS common search kdtree segmentation)
 
-add_library(apfsim_perception STATIC clustering.cpp pcl_clustering.cpp)
+add_library(apfsim_perception STATIC clustering.cpp pcl_clustering.cpp tracking.cpp)
 # Only the component targets we use (PCL_LIBRARIES would drag in all of VTK).
 target_link_libraries(apfsim_perception PUBLIC apfsim_core
   PRIVATE pcl_segmentation pcl_search pcl_kdtree pcl_common FLANN::FLANN)

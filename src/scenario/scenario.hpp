@@ -7,6 +7,7 @@
 #include "control/mpc/mpc_tracker.hpp"
 #include "core/types.hpp"
 #include "perception/clustering.hpp"
+#include "perception/tracking.hpp"
 #include "planning/apf/apf_forces.hpp"
 #include "planning/apf/supervisor.hpp"
 #include "sim/lidar/scan_pattern.hpp"
@@ -85,6 +86,10 @@ struct ApfSpec {
   double min_altitude_m = 1.0;  // the APF never commands a descent below this height (the ground is not a cluster)
   double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
   double att_max_mps = 2.0;  // khatib method only: attractive force saturation
+  // An extension (issue #13), not the paper: each tracked cluster's points
+  // are moved along its estimated velocity by this look-ahead before Eqs. 3
+  // and 6 are evaluated (0: the paper's static method).
+  double lookahead_s = 0.0;
 };
 
 // The perception section: the clustering's own config
@@ -94,6 +99,7 @@ struct ApfSpec {
 // is not a key: the flight sets it from world.ground.
 struct PerceptionSpec : perception::ClusteringConfig {
   ClusteringBackend backend = ClusteringBackend::kFast;
+  perception::TrackerConfig tracking;  // the cluster tracker's own config (perception/tracking.hpp)
 };
 
 struct SimSpec {

@@ -262,6 +262,9 @@ void apf_keys(Builder& b) {
            FIELD(apf.min_altitude_m));
   b.number("k_att", "(m/s)/m", 0.0, 1e6, false, "khatib only: attractive gain", FIELD(apf.k_att));
   b.number("att_max", "m/s", 0.0, 100.0, true, "khatib only: attractive saturation", FIELD(apf.att_max_mps));
+  b.number("lookahead_s", "s", 0.0, 60.0, false,
+           "extension, not the paper: q_o moved along the cluster's tracked velocity by this (0: static)",
+           FIELD(apf.lookahead_s));
 }
 
 void perception_keys(Builder& b) {
@@ -274,6 +277,14 @@ void perception_keys(Builder& b) {
             FIELD(perception.min_points));
   b.integer("max_points", "", 1, 100000000, "clusters with more points are dropped; at least min_points",
             FIELD(perception.max_points));
+  b.number("track_gate", "m", 0.0, 100.0, true, "tracking: a cluster joins the nearest predicted track within this",
+           FIELD(perception.tracking.gate_m));
+  b.number("track_accel_std", "m/s^2", 0.0, 1000.0, true, "tracking: the constant-velocity filter's acceleration noise",
+           FIELD(perception.tracking.process_accel_mps2));
+  b.number("track_centroid_std", "m", 0.0, 100.0, true, "tracking: centroid measurement noise",
+           FIELD(perception.tracking.measurement_std_m));
+  b.integer("track_max_misses", "scans", 0, 1000, "tracking: scans a track survives without a cluster",
+            FIELD(perception.tracking.max_misses));
 }
 
 void sim_keys(Builder& b) {

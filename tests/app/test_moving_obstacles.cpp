@@ -130,3 +130,39 @@ TEST(MovingView, MinClearanceMomentIsTheClosestApproachOfTheMovingSphere) {
   EXPECT_NEAR(m->clearance_m, 2.0, 1e-9);
   EXPECT_FALSE(app::min_clearance_moment(WorldGeometry{}, t, p).has_value());
 }
+
+// The tracker in the loop: the crossing pole is one track from its first
+// scan, and while the vehicle approaches head-on (t in [1, 6] s) its
+// estimated velocity is the pole's (0, 0.5, 0) m/s within 5 cm/s. Later,
+// as the vehicle swings past, the visible side changes and the centroid,
+// hence the estimate, drifts (0.1-0.2 m/s, tracking.hpp's note).
+TEST(MovingObstacles, CrossingPoleIsOneTrackWithItsVelocity) {
+  const auto r = test::fly(crossing(), app::Method::kModified);
+  ASSERT_FALSE(r.track_log.empty());
+  int rows = 0;
+  for (const app::TrackSample& t : r.track_log) {
+    EXPECT_EQ(t.track, 0) << t.t_s;
+    if (t.t_s < 1.0 || t.t_s > 6.0) continue;
+    ++rows;
+    EXPECT_LT((t.v_W_mps.head<2>() - Vec2(0.0, 0.5)).norm(), 0.05) << t.t_s;
+  }
+  EXPECT_EQ(rows, 51);  // every scan at 10 Hz
+  EXPECT_EQ(app::tracks_csv({}), "t_s,track,cx_m,cy_m,cz_m,vx_mps,vy_mps,vz_mps,points\n");
+}
+
+// apf.lookahead_s moves the tracked pole along its velocity before the
+// forces are evaluated: the forces and the flight differ from the static
+// method's, and with no look-ahead the run is the paper's method exactly.
+TEST(MovingObstacles, LookaheadChangesTheForcesOnlyWhenSet) {
+  const auto base = test::fly(crossing(), app::Method::kModified);
+  const auto zero = test::fly(crossing({{"apf.lookahead_s", "0"}}), app::Method::kModified);
+  const auto ahead = test::fly(crossing({{"apf.lookahead_s", "2"}}), app::Method::kModified);
+  ASSERT_EQ(base.log.size(), zero.log.size());
+  for (size_t i = 0; i < base.log.size(); ++i) ASSERT_EQ(base.log[i].f_t, zero.log[i].f_t) << i;
+  size_t differ = 0;
+  for (size_t i = 0; i < std::min(base.log.size(), ahead.log.size()); ++i) {
+    if (base.log[i].f_t != ahead.log[i].f_t) ++differ;
+  }
+  EXPECT_GT(differ, 100u);
+  EXPECT_EQ(ahead.summary.status, app::RunStatus::kReachedGoal);
+}

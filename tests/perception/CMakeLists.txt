@@ -3,7 +3,7 @@
 find_package(MPI COMPONENTS C)  # before PCL: Debian's VTK config names MPI::MPI_C
 find_package(PCL 1.10 REQUIRED COMPONENTS common io)
 
-add_executable(perception_tests clustering_test.cpp oracle_test.cpp pcd_test.cpp)
+add_executable(perception_tests clustering_test.cpp oracle_test.cpp pcd_test.cpp tracking_test.cpp)
 # ../lidar/test_worlds.hpp builds Bullet worlds for the reference caster.
 target_link_libraries(perception_tests PRIVATE apfsim_perception apfsim_lidar PkgConfig::BULLET GTest::gtest_main)
 target_compile_options(perception_tests PRIVATE ${APFSIM_WARNINGS})
