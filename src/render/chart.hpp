@@ -19,6 +19,14 @@ namespace apfsim::render::detail {
 
 using Style = PlotStyle;
 
+// Plot area, ticks and the width of the y tick labels.
+struct Axes {
+  PlotFrame f;
+  std::vector<double> xt, yt;
+  double ylw = 0.0;
+};
+
+
 // A white ARGB32 surface of the plot's size; `what` starts the messages.
 struct Canvas {
   cairo_surface_t* surface = nullptr;

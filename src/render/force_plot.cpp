@@ -35,13 +35,6 @@ struct Range2 {
   double t0 = 0, t1 = 1, v0 = 0, v1 = 0;
 };
 
-// Plot area, ticks and the width of the y tick labels.
-struct Axes {
-  PlotFrame f;
-  std::vector<double> xt, yt;
-  double ylw = 0.0;
-};
-
 bool has_threshold(const ForcePlotSpec& spec) { return std::isfinite(spec.f_threshold); }
 
 // Finite time range; a unit one when empty, widened when a single instant.

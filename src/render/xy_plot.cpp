@@ -52,13 +52,6 @@ struct DataBox {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
 };
 
-// Plot area, ticks and the width of the y tick labels.
-struct Axes {
-  PlotFrame f;
-  std::vector<double> xt, yt;
-  double ylw = 0.0;
-};
-
 const Rgba kObstacleFill{0.66f, 0.67f, 0.71f, 1.f};
 const Rgba kObstacleEdge{0.33f, 0.34f, 0.40f, 1.f};
 const Rgba kSwept{0.66f, 0.67f, 0.71f, 0.32f};
@@ -326,20 +319,37 @@ Status render_xy_scene(const XyScene& sc, const PlotOptions& opt, Image* out, Pl
   }
 }
 
+// What the X-Y and the compare plots share: title, world, swept
+// footprints, labels and the planned path.
+template <class Spec>
+XyScene scene_base(const Spec& spec) {
+  XyScene sc;
+  sc.title = spec.title;
+  sc.world = &spec.world;
+  sc.swept = &spec.swept;
+  sc.obstacle_label = spec.obstacle_label;
+  sc.swept_label = spec.swept_label;
+  if (!spec.planned.empty()) {
+    sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
+    sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
+  }
+  return sc;
+}
+
+template <class Spec>
+void scene_symbols(const Spec& spec, XyScene* sc) {
+  sc->start = spec.start;
+  sc->goal = spec.goal;
+  sc->show_start_goal = spec.show_start_goal;
+  sc->waypoints = spec.waypoints;
+  sc->markers = spec.markers;
+}
+
 }  // namespace
 
 Status render_xy_plot(const XyPlotSpec& spec, const PlotOptions& opt, Image* out, PlotFrame* frame) {
   try {
-    XyScene sc;
-    sc.title = spec.title;
-    sc.world = &spec.world;
-    sc.swept = &spec.swept;
-    sc.obstacle_label = spec.obstacle_label;
-    sc.swept_label = spec.swept_label;
-    if (!spec.planned.empty()) {
-      sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
-      sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
-    }
+    XyScene sc = scene_base(spec);
     if (!spec.flown.empty()) {
       sc.layers.push_back({spec.flown, {}, false, kFlown, 3.6, false});
       sc.legend.push_back({LegendEntry::Kind::kLine, kFlown, kFlown, 3.6, spec.flown_label});
@@ -348,11 +358,7 @@ Status render_xy_plot(const XyPlotSpec& spec, const PlotOptions& opt, Image* out
         sc.legend.push_back({LegendEntry::Kind::kLine, kActive, kActive, 3.6, spec.flown_label + ", " + spec.active_label});
       }
     }
-    sc.start = spec.start;
-    sc.goal = spec.goal;
-    sc.show_start_goal = spec.show_start_goal;
-    sc.waypoints = spec.waypoints;
-    sc.markers = spec.markers;
+    scene_symbols(spec, &sc);
     return render_xy_scene(sc, opt, out, frame);
   } catch (const std::exception& e) {
     return Status::Error(Status::Code::kInternal, std::string("plot: ") + e.what());
@@ -361,16 +367,7 @@ Status render_xy_plot(const XyPlotSpec& spec, const PlotOptions& opt, Image* out
 
 Status render_compare_plot(const ComparePlotSpec& spec, const PlotOptions& opt, Image* out, PlotFrame* frame) {
   try {
-    XyScene sc;
-    sc.title = spec.title;
-    sc.world = &spec.world;
-    sc.swept = &spec.swept;
-    sc.obstacle_label = spec.obstacle_label;
-    sc.swept_label = spec.swept_label;
-    if (!spec.planned.empty()) {
-      sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
-      sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
-    }
+    XyScene sc = scene_base(spec);
     bool any_active = false;
     for (std::size_t i = 0; i < spec.paths.size(); ++i) {
       const XyPath& p = spec.paths[i];
@@ -387,11 +384,7 @@ Status render_compare_plot(const ComparePlotSpec& spec, const PlotOptions& opt, 
     if (any_active) {
       sc.legend.push_back({LegendEntry::Kind::kHalo, Rgba{0.3f, 0.3f, 0.3f, 0.28f}, Rgba{}, 10.0, "APF active"});
     }
-    sc.start = spec.start;
-    sc.goal = spec.goal;
-    sc.show_start_goal = spec.show_start_goal;
-    sc.waypoints = spec.waypoints;
-    sc.markers = spec.markers;
+    scene_symbols(spec, &sc);
     return render_xy_scene(sc, opt, out, frame);
   } catch (const std::exception& e) {
     return Status::Error(Status::Code::kInternal, std::string("plot: ") + e.what());
