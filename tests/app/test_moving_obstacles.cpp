@@ -13,7 +13,7 @@ using namespace apfsim;
 namespace {
 
 scenario::Scenario crossing(const std::vector<scenario::Override>& ov = {}) {
-  return test::load("scenarios/moving_crossing.yaml", ov);
+  return test::load("scenarios/d1_crossing.yaml", ov);
 }
 
 }  // namespace
@@ -165,4 +165,20 @@ TEST(MovingObstacles, LookaheadChangesTheForcesOnlyWhenSet) {
   }
   EXPECT_GT(differ, 100u);
   EXPECT_EQ(ahead.summary.status, app::RunStatus::kReachedGoal);
+}
+
+// d2_head_on: a ball coming down the path. Blind, the vehicle meets it
+// head-on; with the sensor and the modified APF it goes round it.
+TEST(MovingObstacles, HeadOnBallFlownBlindShouldCrash) {
+  const auto r = test::fly(test::load("scenarios/d2_head_on.yaml", {{"sensor.enabled", "false"}}),
+                           app::Method::kModified);
+  EXPECT_EQ(r.summary.status, app::RunStatus::kCollision);
+  EXPECT_EQ(r.summary.collision_obstacle, 0);
+}
+
+TEST(MovingObstacles, HeadOnBallWithModifiedApfShouldAvoid) {
+  const auto r = test::fly(test::load("scenarios/d2_head_on.yaml"), app::Method::kModified);
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal);
+  ASSERT_TRUE(r.summary.min_clearance_m.has_value());
+  EXPECT_GT(*r.summary.min_clearance_m, 2.0);
 }

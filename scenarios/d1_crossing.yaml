@@ -1,4 +1,4 @@
-name: moving_crossing
+name: d1_crossing
 description: >-
   Beyond the paper (its future work: "extend our algorithm to avoid dynamic
   obstacles"): S1's straight 40 m flight with Table I's gains, and a pole
