@@ -17,8 +17,9 @@
 // track starts at its centroid at rest with velocity std initial_speed_std_mps.
 //
 // Note: a centroid is the mean of the points the LiDAR sees, which shift as
-// the viewpoint moves: a static obstacle seen from a passing vehicle gets a
-// small apparent velocity (test StaticClusterSeenFromAMovingViewpoint...).
+// the viewpoint moves: a static obstacle seen from a passing vehicle gets an
+// apparent velocity (S1's static wall: median 0.58 m/s in tracks.csv; README,
+// "Perceiving motion"), which apf.lookahead_s then acts on.
 #pragma once
 
 #include "core/geometry.hpp"
