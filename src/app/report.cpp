@@ -124,10 +124,10 @@ std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
 
 // scene.png's content: the world, the vehicle at five earlier poses and its
 // last, the planned (dashed) and flown lines, the last scan.
-render::SceneSpec scene_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series,
+render::SceneSpec scene_spec(const scenario::Scenario& s, const WorldGeometry& world, const std::string& title,
+                             const RunSeries& series,
                              const std::vector<Vec3>& planned, const std::vector<Eigen::Vector3f>& cloud) {
   render::SceneSpec scene;
-  const WorldGeometry world = s.world();
   const bool moving = has_moving_obstacles(world);
   const double t_end_s = series.t_s.empty() ? 0.0 : series.t_s.back();
   scene.world = moving ? world_at_time(world, t_end_s) : world;  // moving obstacles at their final pose
@@ -170,15 +170,15 @@ render::SceneSpec scene_spec(const scenario::Scenario& s, const std::string& tit
   return scene;
 }
 
-render::XyPlotSpec xy_spec(const scenario::Scenario& s, const std::string& title, const RunSeries& series,
+render::XyPlotSpec xy_spec(const scenario::Scenario& s, const WorldGeometry& world, const std::string& title,
+                           const RunSeries& series,
                            const std::vector<Vec3>& planned) {
   render::XyPlotSpec xy;
   xy.title = title;
-  xy.world = s.world();
-  if (has_moving_obstacles(xy.world) && !series.t_s.empty()) {
+  xy.world = world;
+  if (has_moving_obstacles(world) && !series.t_s.empty()) {
     // Moving obstacles: where they passed, faintly; their footprint at the
     // moment of the run's minimum clearance, and the vehicle then.
-    const WorldGeometry world = xy.world;
     xy.swept = swept_obstacles(world, series.t_s.back());
     if (const auto m = min_clearance_moment(world, series.t_s, series.p_W_m)) {
       xy.world = world_at_time(world, m->t_s);
@@ -235,7 +235,8 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
                      const std::string& status, const RunSeries& series, const std::vector<Vec3>& planned,
                      const std::vector<Eigen::Vector3f>& cloud, const RenderOptions& ro, std::string* error) {
   const std::string title = s.name + " - " + method + " - " + status;
-  const render::SceneSpec scene = scene_spec(s, title, series, planned, cloud);
+  const WorldGeometry world = s.world();  // one copy (meshes included) for all three images
+  const render::SceneSpec scene = scene_spec(s, world, title, series, planned, cloud);
   render::SceneRenderOptions so;
   so.width = ro.width;
   so.height = ro.height;
@@ -252,7 +253,7 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
              error) &&
          write_image(
              dir, "xy.png",
-             [&](const std::string& f) { return render::write_xy_plot_png(f, xy_spec(s, title, series, planned), po); },
+             [&](const std::string& f) { return render::write_xy_plot_png(f, xy_spec(s, world, title, series, planned), po); },
              error) &&
          write_image(
              dir, "forces.png",

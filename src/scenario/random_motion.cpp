@@ -11,8 +11,6 @@ namespace apfsim::scenario {
 
 namespace {
 
-double q6(double v) { return std::round(v * 1e6) / 1e6; }
-
 // Distance from c along the unit direction d to the edge of [lo, hi]
 // (c inside); +inf when d is zero.
 double distance_to_edge(const Vec2& c, const Vec2& d, const Vec2& lo, const Vec2& hi) {

@@ -26,11 +26,6 @@ using detail::fmt;
 using Reader = detail::Section;
 using RandomWorldError = detail::ReadError;
 
-// Values on a 1e-6 grid: printed with 15 significant digits (the resolved
-// YAML) they read back as the identical double, so a resolved scenario
-// reloads to the identical world. (N / 1e6 is correctly rounded, hence the
-// nearest double to the decimal N e-6.)
-double q6(double v) { return std::round(v * 1e6) / 1e6; }
 
 ObstacleSpec make_box(const Vec3& size, const Vec3& xyz, double yaw) {
   ObstacleSpec o;

@@ -13,6 +13,7 @@
 #include "core/types.hpp"
 #include "scenario/scenario.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -82,6 +83,12 @@ Status generate_random_obstacles(const YAML::Node& node, const std::string& file
                                  const Scenario& partial, double vehicle_radius_m, std::vector<ObstacleSpec>* out);
 
 // ---------------------------------------------------------------- pieces (tests)
+
+// Values on a 1e-6 grid: printed with 15 significant digits (the resolved
+// YAML) they read back as the identical double, so a resolved scenario
+// reloads to the identical world. (N / 1e6 is correctly rounded, hence the
+// nearest double to the decimal N e-6.)
+inline double q6(double v) { return std::round(v * 1e6) / 1e6; }
 
 // Uniform draws from the raw 64-bit output, identical on every platform.
 double uniform01(std::mt19937_64& rng);                       // [0, 1), 53 bits
