@@ -5,6 +5,7 @@
 #include "app/report.hpp"
 #include "render/bar_plot.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -86,8 +87,8 @@ int merge_batches(const std::vector<std::string>& dirs, const std::string& out_d
     return 1;
   }
   if (!quiet) {
-    std::fprintf(stderr, "merge: %zu runs from %zu directories -> %s/results.csv, report.md, report.png\n", rows.size(),
-                 dirs.size(), out_dir.c_str());
+    fmt::print(stderr, "merge: {} runs from {} directories -> {}/results.csv, report.md, report.png\n", rows.size(),
+               dirs.size(), out_dir);
   }
   return 0;
 }

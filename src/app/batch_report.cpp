@@ -6,6 +6,7 @@
 #include "app/summary_json.hpp"
 #include "render/bar_plot.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -32,16 +33,12 @@ std::string csv_cell(const std::string& s) {
 }
 
 std::string pct(double p) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * p);
-  return buf;
+  return fmt::format("{:.1f}%", 100.0 * p);
 }
 
 std::string num(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return fmt::format("{:.{}f}", v, decimals);
 }
 
 // "1-5, 9, 12-20"

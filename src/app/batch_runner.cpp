@@ -33,11 +33,9 @@ namespace {
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "?";
   const long t = std::lround(s);
-  char buf[64];
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm%02lds", t / 3600, (t / 60) % 60, t % 60);
-  else if (t >= 60) std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%lds", t);
-  return buf;
+  if (t >= 3600) return fmt::format("{}h{:02}m{:02}s", t / 3600, (t / 60) % 60, t % 60);
+  if (t >= 60) return fmt::format("{}m{:02}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
 }
 
 // ---------------------------------------------------------------- progress
@@ -67,8 +65,8 @@ class Progress {
   // A message above the progress line.
   void message(const std::string& m) {
     std::lock_guard<std::mutex> l(mu_);
-    if (tty_ && shown_ && !quiet_) std::fprintf(stderr, "\r%*s\r", static_cast<int>(width_), "");
-    std::fprintf(stderr, "%s\n", m.c_str());
+    if (tty_ && shown_ && !quiet_) fmt::print(stderr, "\r{:{}}\r", "", width_);
+    fmt::print(stderr, "{}\n", m);
     shown_ = false;
   }
 
@@ -87,16 +85,16 @@ class Progress {
     last_ = now;
     last_done_ = done_;
     if (tty_) {
-      std::fprintf(stderr, "\r%s", line.c_str());
-      if (line.size() < width_) std::fprintf(stderr, "%*s", static_cast<int>(width_ - line.size()), "");
+      fmt::print(stderr, "\r{}", line);
+      if (line.size() < width_) fmt::print(stderr, "{:{}}", "", width_ - line.size());
       width_ = line.size();
       shown_ = true;
       if (final_line) {
-        std::fprintf(stderr, "\n");
+        fmt::print(stderr, "\n");
         shown_ = false;
       }
     } else {
-      std::fprintf(stderr, "%s\n", line.c_str());
+      fmt::print(stderr, "{}\n", line);
     }
     std::fflush(stderr);
   }
@@ -338,12 +336,12 @@ int BatchRun::report() {
     return 1;
   }
   if (!o_.quiet) {
-    std::fprintf(stderr, "batch: %zu of %zu runs complete -> %s/results.csv, report.md, report.png\n",
-                 complete.size(), jobs_.size(), o_.out_dir.c_str());
+    fmt::print(stderr, "batch: {} of {} runs complete -> {}/results.csv, report.md, report.png\n", complete.size(),
+               jobs_.size(), o_.out_dir);
   }
   if (interrupted()) {
-    std::fprintf(stderr, "batch: interrupted; rerun the same command to finish the remaining %zu runs\n",
-                 jobs_.size() - complete.size());
+    fmt::print(stderr, "batch: interrupted; rerun the same command to finish the remaining {} runs\n",
+               jobs_.size() - complete.size());
     return 130;
   }
   return write_failures_ > 0 ? 1 : 0;

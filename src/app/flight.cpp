@@ -156,6 +156,8 @@ class FlightLoop {
   Next check_end(long k, double t, const VehicleState& x, const Status& mpc_status);
   // The PID cascade over the physics substeps of one control period.
   Next step_physics(const VehicleState& x, bool fault_now);
+  // The supervisor re-planned this tick: the heading follows the new plan, the run records it.
+  void adopt_replan(const planning::SupervisorTick& decision);
 
   const scenario::Scenario& s_;
   const RunOptions& options_;
@@ -171,6 +173,7 @@ class FlightLoop {
   planning::ApfParams apf_;
   std::optional<planning::TrajectoryHeading> heading_;
   planning::ApfSupervisor supervisor_;
+  planning::Replanner replanner_;  // mission.replan (never: only watches the waypoints)
   std::optional<RunMetrics> metrics_;
 
   std::vector<Vec3> reference_;
@@ -230,6 +233,15 @@ Status FlightLoop::configure_controllers() {
       !st.ok()) {
     return Status::Error(st.code, s_.path + ": apf: " + st.message);
   }
+  planning::ReplanConfig rc;
+  rc.policy = s_.mission.replan;
+  rc.distance_m = s_.mission.replan_distance_m;
+  rc.waypoint_tolerance_m = s_.mission.goal_tolerance_m;
+  rc.limits = s_.uav.limits;
+  if (Status st = replanner_.configure(rc, s_.route_W_m(), out_->trajectory); !st.ok()) {
+    return Status::Error(st.code, s_.path + ": mission: " + st.message);
+  }
+  supervisor_.set_replanner(&replanner_);
   return Status::Ok();
 }
 
@@ -293,7 +305,7 @@ std::vector<PerceivedObstacle> FlightLoop::looked_ahead() const {
 }
 
 bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogRow* row) {
-  const TrajectoryPoint planned_now = out_->trajectory.sample(t);
+  const TrajectoryPoint planned_now = supervisor_.trajectory().sample(t - supervisor_.trajectory_start_s());
   const double phi = (*heading_)(planned_now, x.p_W_m);
   const Vec3 q_apf = s_.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
                          ? x.p_W_m
@@ -306,19 +318,39 @@ bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogR
   row->f_t_norm = f.f_t.norm();
   row->phi_rad = phi;
   row->clusters = static_cast<int>(obstacles_.size());
-  row->plan_p_W_m = planned_now.p_W_m;
 
   planning::SupervisorInput sin;
   sin.t_s = t;
   sin.q_W_m = x.p_W_m;
+  sin.v_W_mps = x.v_W_mps;
   sin.p_virtual_W_m = stack_.setpoint().p_W_m;
   sin.forces = f;
   sin.goal_W_m = goal_;
   const planning::SupervisorTick& decision = supervisor_.tick(sin, &reference_);
   row->apf_active = decision.active;
+  if (decision.replanned) adopt_replan(decision);
+  row->plan = decision.plan;
+  row->plan_p_W_m =
+      decision.replanned ? supervisor_.trajectory().sample(decision.trajectory_time_s).p_W_m : planned_now.p_W_m;
   if (fault_now && options_.fault.kind == Fault::kReference) reference_[0].x() = kNaN;
   stack_.set_reference(reference_);
   return decision.active;
+}
+
+void FlightLoop::adopt_replan(const planning::SupervisorTick& decision) {
+  const planning::Plan& p = replanner_.current();
+  heading_.emplace(p.trajectory, p.points_W_m);
+  ReplanRecord r;
+  r.plan = decision.plan;
+  r.t_start_s = p.t_start_s;
+  r.requested_speed_mps = p.requested_speed_mps;
+  r.start_speed_mps = p.start_speed_mps;
+  r.duration_s = p.trajectory.duration_s();
+  r.length_m = p.trajectory.path().arc_length_m();
+  r.next_waypoint = p.route_index.size() > 1 ? p.route_index[1] : 0;
+  for (const TrajectoryPoint& q : p.trajectory.sample_uniform(kPlanSampleRate_hz)) r.points_W_m.push_back(q.p_W_m);
+  out_->replans.push_back(std::move(r));
+  ++sum_.replans;
 }
 
 void FlightLoop::log_tick(long k, double t, const VehicleState& x, const TrajectoryPoint& sp, bool active,
@@ -453,6 +485,9 @@ void FlightLoop::finish() {
   sum_.returned_to_trajectory = metrics.returned_to_trajectory();
   sum_.oscillation = metrics.oscillation();
   sum_.approach_reversals = metrics.approach_reversals();
+  if (replanner_.failures() > 0 && sum_.message.empty()) {
+    sum_.message = std::to_string(replanner_.failures()) + " re-plan(s) failed, the last: " + replanner_.last_error();
+  }
   if (sum_.scans > 0) sum_.perception_ms_per_scan = 1e3 * perception_s_ / sum_.scans;
   if (sensing_) out_->last_cloud = sensing_->last_scan().points_W_m;
   sum_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

@@ -37,6 +37,7 @@ struct LogRow {
   double phi_rad = 0;       // trajectory heading used by the APF
   int mpc_status = 0;       // 0 ok, else Status::Code of the tick
   double sp_yaw_rad = 0;    // the setpoint's heading (uav.yaw)
+  int plan = 0;             // the plan in force: 0 the first, k after the k-th re-plan (mission.replan)
 };
 
 struct RunSummary {
@@ -59,6 +60,18 @@ struct RunSummary {
   int scans = 0;
   double perception_ms_per_scan = 0;
   double approach_reversals = 0;
+  int replans = 0;  // mission.replan: new plans made after an avoidance
+};
+
+// A re-plan made during a run (mission.replan: after_apf).
+struct ReplanRecord {
+  int plan = 1;                  // its index (the log's `plan` column from t_start_s on)
+  double t_start_s = 0;          // mission time it was made at
+  double requested_speed_mps = 0;  // the vehicle's speed then
+  double start_speed_mps = 0;      // the speed the plan starts at (less where the limits demand it)
+  double duration_s = 0, length_m = 0;
+  int next_waypoint = 1;         // the route index of its first waypoint
+  std::vector<Vec3> points_W_m;  // its path at 10 Hz of its own clock (plans.csv)
 };
 
 // One row of obstacles.csv: a moving obstacle's position (its xyz: the
@@ -88,6 +101,7 @@ struct RunResult {
   std::vector<Eigen::Vector3f> last_cloud;            // last LiDAR scan (world)
   std::vector<ObstacleSample> obstacle_log;           // 10 Hz, moving obstacles only
   std::vector<TrackSample> track_log;                 // every scan, the tracks it updated
+  std::vector<ReplanRecord> replans;                  // mission.replan: the later plans, in order
   double resolved_time_limit_s = 0;
 };
 
@@ -125,6 +139,10 @@ std::string log_csv_row(const LogRow& r);
 std::string obstacles_csv(const std::vector<ObstacleSample>& rows);
 // tracks.csv: header t_s,track,cx_m,cy_m,cz_m,vx_mps,vy_mps,vz_mps,points.
 std::string tracks_csv(const std::vector<TrackSample>& rows);
+// plans.csv (runs that re-planned): header plan,t_start_s,t_s,x_m,y_m,z_m;
+// each re-plan's path at 10 Hz of its own clock t_s (mission time t_start_s + t_s).
+std::string plans_csv(const std::vector<ReplanRecord>& plans);
+constexpr double kPlanSampleRate_hz = 10.0;
 // summary.json: app/summary_json.hpp.
 
 }  // namespace apfsim::app

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <iterator>
 #include <limits>
 
 namespace apfsim::app {
@@ -15,15 +15,11 @@ std::string log_csv_header() {
          "sp_x_m,sp_y_m,sp_z_m,sp_vx_mps,sp_vy_mps,sp_vz_mps,sp_ax_mps2,sp_ay_mps2,sp_az_mps2,"
          "plan_x_m,plan_y_m,plan_z_m,"
          "f_rt_x,f_rt_y,f_rt_z,f_rr_x,f_rr_y,f_rr_z,f_t_x,f_t_y,f_t_z,f_t_norm,apf_active,clusters,"
-         "clearance_m,phi_rad,mpc_status,sp_yaw_rad\n";
+         "clearance_m,phi_rad,mpc_status,sp_yaw_rad,plan\n";
 }
 
 namespace {
-void put(std::string* s, double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g,", v);
-  *s += buf;
-}
+void put(std::string* s, double v) { fmt::format_to(std::back_inserter(*s), "{:.6g},", v); }
 void put3(std::string* s, const Vec3& v) {
   put(s, v.x());
   put(s, v.y());
@@ -48,12 +44,22 @@ std::string tracks_csv(const std::vector<TrackSample>& rows) {
   return csv;
 }
 
+std::string plans_csv(const std::vector<ReplanRecord>& plans) {
+  std::string csv = "plan,t_start_s,t_s,x_m,y_m,z_m\n";
+  for (const ReplanRecord& p : plans) {
+    for (size_t i = 0; i < p.points_W_m.size(); ++i) {
+      const double t = std::min(static_cast<double>(i) / kPlanSampleRate_hz, p.duration_s);
+      const Vec3& q = p.points_W_m[i];
+      csv += fmt::format("{},{:.2f},{:.2f},{:.6g},{:.6g},{:.6g}\n", p.plan, p.t_start_s, t, q.x(), q.y(), q.z());
+    }
+  }
+  return csv;
+}
+
 std::string log_csv_row(const LogRow& r) {
   std::string s;
   s.reserve(400);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f,", r.t_s);
-  s += buf;
+  fmt::format_to(std::back_inserter(s), "{:.2f},", r.t_s);
   put3(&s, r.p_W_m);
   put3(&s, r.v_W_mps);
   put3(&s, r.rpy_rad);
@@ -70,8 +76,7 @@ std::string log_csv_row(const LogRow& r) {
   put(&s, r.clearance_m);
   put(&s, r.phi_rad);
   s += std::to_string(r.mpc_status) + ",";
-  std::snprintf(buf, sizeof buf, "%.6g\n", r.sp_yaw_rad);
-  s += buf;
+  fmt::format_to(std::back_inserter(s), "{:.6g},{}\n", r.sp_yaw_rad, r.plan);
   return s;
 }
 

@@ -33,6 +33,13 @@ struct RunSeries {
   std::vector<std::uint8_t> active;
 };
 
+// Every plan of a run, as points: the first (dashed in the images) and the
+// re-plans (mission.replan; dotted in xy.png).
+struct Plans {
+  std::vector<Vec3> first;
+  std::vector<std::vector<Vec3>> later;
+};
+
 RunSeries series_from_log(const std::vector<LogRow>& log) {
   RunSeries s;
   for (const auto& r : log) {
@@ -125,8 +132,7 @@ std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
 // scene.png's content: the world, the vehicle at five earlier poses and its
 // last, the planned (dashed) and flown lines, the last scan.
 render::SceneSpec scene_spec(const scenario::Scenario& s, const WorldGeometry& world, const std::string& title,
-                             const RunSeries& series,
-                             const std::vector<Vec3>& planned, const std::vector<Eigen::Vector3f>& cloud) {
+                             const RunSeries& series, const Plans& plans, const std::vector<Eigen::Vector3f>& cloud) {
   render::SceneSpec scene;
   const bool moving = has_moving_obstacles(world);
   const double t_end_s = series.t_s.empty() ? 0.0 : series.t_s.back();
@@ -144,7 +150,7 @@ render::SceneSpec scene_spec(const scenario::Scenario& s, const WorldGeometry& w
     scene.vehicle_poses.push_back(pose_from_xyz_rpy(series.p_W_m.back(), series.rpy_rad.back()));
   }
   render::Polyline3 plan_line;
-  plan_line.points = planned;
+  plan_line.points = plans.first;
   plan_line.color = render::Rgba{0.15f, 0.35f, 0.95f, 1.f};
   plan_line.dashed = true;
   plan_line.label = "planned";
@@ -154,6 +160,14 @@ render::SceneSpec scene_spec(const scenario::Scenario& s, const WorldGeometry& w
   flown_line.width_px = 4.f;
   flown_line.label = "flown";
   scene.lines = {plan_line, flown_line};
+  for (size_t i = 0; i < plans.later.size(); ++i) {
+    render::Polyline3 l;
+    l.points = plans.later[i];
+    l.color = render::Rgba{0.05f, 0.55f, 0.35f, 1.f};
+    l.dashed = true;
+    if (i == 0) l.label = "re-planned";
+    scene.lines.push_back(std::move(l));
+  }
   for (auto& track : obstacle_tracks(world, t_end_s)) {
     render::Polyline3 l;
     l.points = std::move(track);
@@ -171,8 +185,7 @@ render::SceneSpec scene_spec(const scenario::Scenario& s, const WorldGeometry& w
 }
 
 render::XyPlotSpec xy_spec(const scenario::Scenario& s, const WorldGeometry& world, const std::string& title,
-                           const RunSeries& series,
-                           const std::vector<Vec3>& planned) {
+                           const RunSeries& series, const Plans& plans) {
   render::XyPlotSpec xy;
   xy.title = title;
   xy.world = world;
@@ -190,7 +203,8 @@ render::XyPlotSpec xy_spec(const scenario::Scenario& s, const WorldGeometry& wor
       xy.markers.push_back(marker);
     }
   }
-  xy.planned = xy_of(planned);
+  xy.planned = xy_of(plans.first);
+  for (const auto& later : plans.later) xy.replanned.push_back(xy_of(later));
   xy.flown = xy_of(series.p_W_m);
   xy.flown_active = series.active;
   xy.start = s.uav.start_W_m.head<2>();
@@ -232,11 +246,11 @@ bool write_image(const std::string& dir, const std::string& name, Write&& write,
 
 // Draws the three per-run images into dir from logged data.
 bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const std::string& method,
-                     const std::string& status, const RunSeries& series, const std::vector<Vec3>& planned,
+                     const std::string& status, const RunSeries& series, const Plans& plans,
                      const std::vector<Eigen::Vector3f>& cloud, const RenderOptions& ro, std::string* error) {
   const std::string title = s.name + " - " + method + " - " + status;
   const WorldGeometry world = s.world();  // one copy (meshes included) for all three images
-  const render::SceneSpec scene = scene_spec(s, world, title, series, planned, cloud);
+  const render::SceneSpec scene = scene_spec(s, world, title, series, plans, cloud);
   render::SceneRenderOptions so;
   so.width = ro.width;
   so.height = ro.height;
@@ -253,7 +267,7 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
              error) &&
          write_image(
              dir, "xy.png",
-             [&](const std::string& f) { return render::write_xy_plot_png(f, xy_spec(s, world, title, series, planned), po); },
+             [&](const std::string& f) { return render::write_xy_plot_png(f, xy_spec(s, world, title, series, plans), po); },
              error) &&
          write_image(
              dir, "forces.png",
@@ -269,16 +283,43 @@ std::vector<Vec3> planned_points(const scenario::Scenario& s) {
   return pts;
 }
 
+// plans.csv (plans_csv's format) into one point list per re-plan; a run
+// without the file re-planned never (true, nothing read).
+bool read_plans(const std::string& path, std::vector<std::vector<Vec3>>* out, std::string* error) {
+  out->clear();
+  std::ifstream in(path);
+  if (!in) return true;
+  std::string line;
+  std::getline(in, line);
+  if (line != "plan,t_start_s,t_s,x_m,y_m,z_m") {
+    *error = path + ": the header is not plan,t_start_s,t_s,x_m,y_m,z_m";
+    return false;
+  }
+  int lineno = 1, last_plan = -1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    int plan = 0;
+    double t0 = 0, t = 0, x = 0, y = 0, z = 0;
+    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf", &plan, &t0, &t, &x, &y, &z) != 6) {
+      *error = path + ":" + std::to_string(lineno) + ": expected 6 numbers";
+      return false;
+    }
+    if (plan != last_plan) out->emplace_back();
+    last_plan = plan;
+    out->back().push_back(Vec3(x, y, z));
+  }
+  return true;
+}
+
 }  // namespace
 
 int log_stride_for(double rate_hz, double control_rate_hz, std::string* error) {
   const double n = control_rate_hz / rate_hz;
   const double whole = std::round(n);
   if (!std::isfinite(rate_hz) || !(rate_hz > 0.0) || !(whole >= 1.0) || std::abs(n - whole) > 1e-9 * whole) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "must be the control rate (%g Hz) divided by a whole number, e.g. %g, %g or %g",
-                  control_rate_hz, control_rate_hz, control_rate_hz / 10.0, control_rate_hz / 100.0);
-    *error = buf;
+    *error = fmt::format("must be the control rate ({:g} Hz) divided by a whole number, e.g. {:g}, {:g} or {:g}",
+                         control_rate_hz, control_rate_hz, control_rate_hz / 10.0, control_rate_hz / 100.0);
     return 0;
   }
   return static_cast<int>(whole);
@@ -300,12 +341,14 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
     return false;
   }
   if (s.sensor.enabled && !write_file_atomic(dir + "/tracks.csv", tracks_csv(r.track_log), error)) return false;
+  if (!r.replans.empty() && !write_file_atomic(dir + "/plans.csv", plans_csv(r.replans), error)) return false;
   if (render.enabled) {
-    std::vector<Vec3> planned;
-    for (size_t i = 0; i < r.planned_samples.size(); i += 10) planned.push_back(r.planned_samples[i].p_W_m);
-    if (!r.planned_samples.empty()) planned.push_back(r.planned_samples.back().p_W_m);
-    if (!draw_run_images(dir, s, method_name(r.summary.method), run_status_name(r.summary.status), series_from_log(r.log), planned, r.last_cloud,
-                         render, error)) {
+    Plans plans;
+    for (size_t i = 0; i < r.planned_samples.size(); i += 10) plans.first.push_back(r.planned_samples[i].p_W_m);
+    if (!r.planned_samples.empty()) plans.first.push_back(r.planned_samples.back().p_W_m);
+    for (const ReplanRecord& p : r.replans) plans.later.push_back(p.points_W_m);
+    if (!draw_run_images(dir, s, method_name(r.summary.method), run_status_name(r.summary.status),
+                         series_from_log(r.log), plans, r.last_cloud, render, error)) {
       return false;
     }
   }
@@ -369,14 +412,16 @@ int rerender_run(const std::string& dir, const RenderOptions& render, std::strin
     RunSeries series;
     if (!read_series(run + "/log.csv", &series, error)) return 2;
     const RunLabel label = read_run_label(run + "/summary.json");
-    if (!draw_run_images(run, s, label.method, label.status, series, planned_points(s), {}, render, error)) {
+    Plans plans{planned_points(s), {}};
+    if (!read_plans(run + "/plans.csv", &plans.later, error)) return 2;
+    if (!draw_run_images(run, s, label.method, label.status, series, plans, {}, render, error)) {
       return 1;
     }
-    std::printf("rendered %s: scene.png, xy.png, forces.png\n", run.c_str());
+    fmt::print("rendered {}: scene.png, xy.png, forces.png\n", run);
   }
   if (is_compare) {
     if (!write_compare_image(dir, s, render, error)) return 1;
-    std::printf("rendered %s/compare.png\n", dir.c_str());
+    fmt::print("rendered {}/compare.png\n", dir);
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include "app/files.hpp"
 #include "app/json_io.hpp"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,9 +22,7 @@ double num(const BatchRow& r, const std::string& key, double otherwise) {
 bool reached(const BatchRow& r) { return r.summary.status == RunStatus::kReachedGoal; }
 
 std::string fixed(double v, int digits = 2) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  return fmt::format("{:.{}f}", v, digits);
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ const std::vector<Field>& fields() {
       {"scans", &RunSummary::scans},
       {"perception_ms_per_scan", &RunSummary::perception_ms_per_scan},
       {"approach_reversals", &RunSummary::approach_reversals},
+      {"replans", &RunSummary::replans},
   };
   return f;
 }

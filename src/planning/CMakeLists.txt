@@ -7,6 +7,7 @@ add_library(apfsim_planning STATIC
   toppra/trajectory.cpp
   apf/apf_forces.cpp
   apf/supervisor.cpp
+  replan/replanner.cpp
 )
 target_link_libraries(apfsim_planning PUBLIC apfsim_core)
 target_compile_options(apfsim_planning PRIVATE ${APFSIM_WARNINGS})

@@ -4,5 +4,6 @@
 #include "planning/apf/apf_forces.hpp"
 #include "planning/apf/supervisor.hpp"
 #include "planning/path/cubic_spline_path.hpp"
+#include "planning/replan/replanner.hpp"
 #include "planning/toppra/toppra.hpp"
 #include "planning/toppra/trajectory.hpp"

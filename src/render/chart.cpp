@@ -216,12 +216,16 @@ void draw_legend(cairo_t* cr, const Style& st, const std::vector<LegendEntry>& e
     switch (e.kind) {
       case LegendEntry::Kind::kLine:
       case LegendEntry::Kind::kDashed:
+      case LegendEntry::Kind::kDotted:
       case LegendEntry::Kind::kHalo: {
         set_color(cr, e.color);
         cairo_set_line_width(cr, e.width);
         cairo_set_line_cap(cr, e.kind == LegendEntry::Kind::kDashed ? CAIRO_LINE_CAP_BUTT : CAIRO_LINE_CAP_ROUND);
         if (e.kind == LegendEntry::Kind::kDashed) {
           const double d[2] = {3.2 * e.width, 2.2 * e.width};
+          cairo_set_dash(cr, d, 2, 0);
+        } else if (e.kind == LegendEntry::Kind::kDotted) {
+          const double d[2] = {0.0, 2.4 * e.width};  // round caps turn zero-length dashes into dots
           cairo_set_dash(cr, d, 2, 0);
         }
         cairo_move_to(cr, x0 + 0.5 * e.width, cy);
@@ -275,7 +279,7 @@ void path_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& pts
 }
 
 void stroke_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& pts, const std::vector<std::uint8_t>* mask,
-                     const Rgba& color, double width, bool dashed) {
+                     const Rgba& color, double width, Stroke stroke) {
   if (pts.empty()) return;
   cairo_save(cr);
   cairo_new_path(cr);
@@ -283,10 +287,14 @@ void stroke_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& p
   set_color(cr, color);
   cairo_set_line_width(cr, width);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  if (dashed) {
+  if (stroke == Stroke::kDashed) {
     const double d[2] = {4.0 * width, 2.6 * width};
     cairo_set_dash(cr, d, 2, 0);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+  } else if (stroke == Stroke::kDotted) {
+    const double d[2] = {0.0, 2.4 * width};  // round caps turn zero-length dashes into dots
+    cairo_set_dash(cr, d, 2, 0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   } else {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   }

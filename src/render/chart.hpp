@@ -38,7 +38,7 @@ struct Canvas {
 };
 
 struct LegendEntry {
-  enum class Kind { kLine, kDashed, kPatch, kCircle, kStar, kSquare, kHalo } kind = Kind::kLine;
+  enum class Kind { kLine, kDashed, kPatch, kCircle, kStar, kSquare, kHalo, kDotted } kind = Kind::kLine;
   Rgba color;
   Rgba edge{0.f, 0.f, 0.f, 1.f};
   double width = 3.0;  // line width in px
@@ -64,7 +64,8 @@ LegendBox measure_legend(cairo_t* cr, const Style& st, const std::vector<LegendE
 Vec2 place_legend(const PlotFrame& f, const LegendBox& b, double inset, const std::vector<Vec2>& occupied_px);
 void draw_legend(cairo_t* cr, const Style& st, const std::vector<LegendEntry>& entries, const Vec2& at, const LegendBox& b);
 void path_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& pts, const std::vector<std::uint8_t>* mask);
-void stroke_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& pts, const std::vector<std::uint8_t>* mask, const Rgba& color, double width, bool dashed);
+enum class Stroke { kSolid, kDashed, kDotted };
+void stroke_polyline(cairo_t* cr, const PlotFrame& f, const std::vector<Vec2>& pts, const std::vector<std::uint8_t>* mask, const Rgba& color, double width, Stroke stroke);
 bool any_true(const std::vector<std::uint8_t>& v);
 Rgba palette(std::size_t i);
 

@@ -162,11 +162,11 @@ void draw_series(cairo_t* cr, const Style& st, const PlotFrame& f, const ForcePl
   cairo_stroke(cr);
   if (has_threshold(spec)) {
     stroke_polyline(cr, f, {Vec2(f.x_min, spec.f_threshold), Vec2(f.x_max, spec.f_threshold)}, nullptr, kThreshold,
-                    2.4 * st.k, true);
+                    2.4 * st.k, Stroke::kDashed);
   }
-  stroke_polyline(cr, f, series(spec, spec.fmag), nullptr, kMag, 3.2 * st.k, false);
-  stroke_polyline(cr, f, series(spec, spec.fx), nullptr, kFx, 2.4 * st.k, false);
-  stroke_polyline(cr, f, series(spec, spec.fy), nullptr, kFy, 2.4 * st.k, false);
+  stroke_polyline(cr, f, series(spec, spec.fmag), nullptr, kMag, 3.2 * st.k, Stroke::kSolid);
+  stroke_polyline(cr, f, series(spec, spec.fx), nullptr, kFx, 2.4 * st.k, Stroke::kSolid);
+  stroke_polyline(cr, f, series(spec, spec.fy), nullptr, kFy, 2.4 * st.k, Stroke::kSolid);
   cairo_restore(cr);
 }
 

@@ -50,6 +50,7 @@ struct XyPlotSpec {
   std::string obstacle_label = "obstacle";
   std::string swept_label = "swept by a moving obstacle";
   std::vector<Vec2> planned;             // dashed
+  std::vector<std::vector<Vec2>> replanned;  // later plans (mission.replan), dotted
   std::vector<Vec2> flown;               // solid
   std::vector<std::uint8_t> flown_active;  // per flown sample; segment i->i+1 highlighted if [i] != 0
   Vec2 start = Vec2::Zero();
@@ -58,6 +59,7 @@ struct XyPlotSpec {
   std::vector<Vec2> waypoints;
   std::vector<XyMarker> markers;
   std::string planned_label = "planned trajectory";
+  std::string replanned_label = "re-planned trajectory";
   std::string flown_label = "flown path";
   std::string active_label = "APF active";
 };
@@ -78,6 +80,7 @@ struct ComparePlotSpec {
   std::string obstacle_label = "obstacle";
   std::string swept_label = "swept by a moving obstacle";
   std::vector<Vec2> planned;
+  std::vector<std::vector<Vec2>> replanned;  // as XyPlotSpec::replanned (usually left empty)
   std::vector<XyPath> paths;  // e.g. "modified", "conventional"
   Vec2 start = Vec2::Zero();
   Vec2 goal = Vec2::Zero();
@@ -85,6 +88,7 @@ struct ComparePlotSpec {
   std::vector<Vec2> waypoints;
   std::vector<XyMarker> markers;
   std::string planned_label = "planned trajectory";
+  std::string replanned_label = "re-planned trajectory";
 };
 
 struct ForcePlotSpec {

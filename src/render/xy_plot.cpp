@@ -30,6 +30,7 @@ struct XyLayer {
   Rgba color;
   double width = 3.0;  // at k = 1
   bool dashed = false;
+  bool dotted = false;
 };
 
 struct XyScene {
@@ -56,6 +57,7 @@ const Rgba kObstacleFill{0.66f, 0.67f, 0.71f, 1.f};
 const Rgba kObstacleEdge{0.33f, 0.34f, 0.40f, 1.f};
 const Rgba kSwept{0.66f, 0.67f, 0.71f, 0.32f};
 const Rgba kPlanned{0.15f, 0.15f, 0.17f, 1.f};
+const Rgba kReplanned{0.05f, 0.55f, 0.35f, 1.f};
 const Rgba kFlown{0.10f, 0.36f, 0.82f, 1.f};
 const Rgba kActive{0.90f, 0.22f, 0.08f, 1.f};
 const Rgba kStart{0.10f, 0.68f, 0.22f, 1.f};
@@ -207,7 +209,8 @@ void draw_data(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScene& 
   draw_swept(cr, f, swept);
   draw_obstacles(cr, st, f, polys, *sc.world);
   for (const XyLayer& l : sc.layers) {
-    stroke_polyline(cr, f, l.pts, l.use_mask ? &l.mask : nullptr, l.color, l.width * st.k, l.dashed);
+    stroke_polyline(cr, f, l.pts, l.use_mask ? &l.mask : nullptr, l.color, l.width * st.k,
+                    l.dotted ? Stroke::kDotted : (l.dashed ? Stroke::kDashed : Stroke::kSolid));
   }
   draw_symbols(cr, st, f, sc);
   cairo_restore(cr);
@@ -332,6 +335,12 @@ XyScene scene_base(const Spec& spec) {
   if (!spec.planned.empty()) {
     sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
     sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
+  }
+  for (const std::vector<Vec2>& r : spec.replanned) {
+    sc.layers.push_back({r, {}, false, kReplanned, 2.8, false, true});
+  }
+  if (!spec.replanned.empty()) {
+    sc.legend.push_back({LegendEntry::Kind::kDotted, kReplanned, kReplanned, 2.8, spec.replanned_label});
   }
   return sc;
 }

@@ -47,6 +47,9 @@ struct UavSpec {
 struct MissionSpec {
   std::vector<Vec3> waypoints_W_m;  // flown in order from start; last is the goal
   double goal_tolerance_m = 0.5;
+  // Re-planning after a long avoidance (an extension; planning/replan/replanner.hpp).
+  planning::ReplanPolicy replan = planning::ReplanPolicy::kNever;
+  double replan_distance_m = 1.0;
 };
 
 struct ObstacleSpec {

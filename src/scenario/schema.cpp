@@ -59,6 +59,16 @@ const Names<YawMode>& yaw_names() {
   static const Names<YawMode> t{{YawMode::kFixed, "fixed"}, {YawMode::kFollow, "follow"}};
   return t;
 }
+const Names<planning::ReplanPolicy>& replan_names() {
+  using P = planning::ReplanPolicy;
+  static const Names<P> t = [] {  // the names planning/replan/replanner.hpp gives them
+    Names<P> n;
+    for (P p : {P::kNever, P::kAfterApf}) n.push_back({p, planning::replan_policy_name(p)});
+    return n;
+  }();
+  return t;
+}
+
 const Names<planning::ApfCommand>& command_names() {
   using C = planning::ApfCommand;
   static const Names<C> t = [] {  // the names planning/apf/supervisor.hpp gives them
@@ -215,6 +225,11 @@ void mission_keys(Builder& b) {
   b.custom("waypoints", "list of [x, y, z]", "m", "(required)", "one or more, flown in order from start; the last is the goal");
   b.number("goal_tolerance", "m", 0.0, 100.0, true, "the run ends as reached_goal inside this distance",
            FIELD(mission.goal_tolerance_m));
+  b.choice("replan", "never: resume at x(t_k + t_o), the paper; after_apf: an extension, re-plan after a long avoidance",
+           CHOICE(mission.replan, replan_names));
+  b.number("replan_distance", "m", 0.0, 1e4, false,
+           "after_apf: re-plan when the APF switches off farther than this from x(t_k + t_o)",
+           FIELD(mission.replan_distance_m));
 }
 
 void world_keys(Builder& b) {

@@ -53,6 +53,7 @@ app::RunSummary random_summary(std::mt19937_64& g) {
   s.scans = i(g);
   s.perception_ms_per_scan = num();
   s.approach_reversals = num();
+  s.replans = i(g);
   return s;
 }
 
@@ -141,6 +142,7 @@ TEST(SummaryJson, GivenRandomSummariesWhenWrittenAndReadThenTheSameSummary) {
     EXPECT_EQ(back.collision_obstacle, s.collision_obstacle);
     EXPECT_EQ(back.path_length_m, s.path_length_m);
     EXPECT_EQ(back.approach_reversals, s.approach_reversals);
+    EXPECT_EQ(back.replans, s.replans);
     // Every field: the text of the read-back summary is the same text.
     EXPECT_EQ(app::summary_json(back), text);
   }
@@ -148,12 +150,12 @@ TEST(SummaryJson, GivenRandomSummariesWhenWrittenAndReadThenTheSameSummary) {
 
 TEST(SummaryJson, GivenKeysThenFileOrderAndOneLinePerKey) {
   const std::vector<std::string>& keys = app::summary_keys();
-  ASSERT_EQ(keys.size(), 26u);
+  ASSERT_EQ(keys.size(), 27u);
   EXPECT_EQ(keys.front(), "scenario");
   EXPECT_EQ(keys[3], "status");
-  EXPECT_EQ(keys.back(), "approach_reversals");
+  EXPECT_EQ(keys.back(), "replans");
   const std::string text = app::summary_json(app::RunSummary{});
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 28);  // { , 26 keys , }
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 29);  // { , 27 keys , }
   EXPECT_EQ(text.rfind("{\n  \"scenario\": \"\",\n  \"method\": \"modified\",\n  \"seed\": 1,\n", 0), 0u) << text;
 }
 

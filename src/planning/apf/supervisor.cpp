@@ -50,6 +50,7 @@ Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* tra
   if (!std::isfinite(c.k_att_per_s) || !std::isfinite(c.att_max_mps)) return bad("attraction gains must be finite");
   config_ = c;
   trajectory_ = trajectory;
+  first_ = trajectory;
   offsets_s_ = std::move(offsets_s);
   base_.assign(offsets_s_.size(), Vec3::Zero());
   reset();
@@ -59,6 +60,8 @@ Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* tra
 void ApfSupervisor::reset() {
   last_ = SupervisorTick{};
   was_active_ = false;
+  trajectory_ = first_;
+  t0_s_ = 0.0;
 }
 
 Vec3 ApfSupervisor::floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const {
@@ -109,7 +112,21 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
     k.t_o_s = t - k.t_k_s;  // the APF flew from t_k to t_k + t_o = t
   }
   k.active = active;
-  k.trajectory_time_s = t;  // the clock runs: on deactivation, x(t_k + t_o) = x(t)
+  k.replanned = false;
+  if (replanner_ != nullptr) {
+    replanner_->observe(in.q_W_m);
+    if (k.switched_off) {
+      const Vec3 x_planned = trajectory_->sample(t - t0_s_).p_W_m;  // x(t_k + t_o)
+      if (const Plan* p = replanner_->on_apf_off(t, in.q_W_m, in.v_W_mps, x_planned)) {
+        trajectory_ = &p->trajectory;
+        t0_s_ = p->t_start_s;
+        k.replanned = true;
+        k.plan = p->index;
+      }
+    }
+  }
+  const double tt = t - t0_s_;  // the trajectory clock
+  k.trajectory_time_s = tt;  // the clock runs: on deactivation, x(t_k + t_o) = x(t)
   k.v_cmd_W_mps.setZero();
   k.offset_W_m.setZero();
   k.goal_point_W_m.setZero();
@@ -117,7 +134,7 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
 
   reference->resize(offsets_s_.size());
   auto fill_planned = [&](std::vector<Vec3>* out) {
-    for (size_t i = 0; i < offsets_s_.size(); ++i) (*out)[i] = trajectory_->sample(t + offsets_s_[i]).p_W_m;
+    for (size_t i = 0; i < offsets_s_.size(); ++i) (*out)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m;
   };
   auto fill_velocity = [&](const Vec3& v) {
     for (size_t i = 0; i < offsets_s_.size(); ++i) (*reference)[i] = in.p_virtual_W_m + v * offsets_s_[i];
@@ -142,7 +159,7 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
       fill_velocity(k.v_cmd_W_mps);
       break;
     case ApfCommand::kVelocityCorrection: {
-      const Vec3 v_plan = trajectory_->sample(t).v_W_mps;
+      const Vec3 v_plan = trajectory_->sample(tt).v_W_mps;
       k.v_cmd_W_mps = floor_velocity(saturate_velocity(v_plan + gain * f_t, config_.v_max_mps, config_.saturation),
                                      in.p_virtual_W_m);
       fill_velocity(k.v_cmd_W_mps);

@@ -9,6 +9,12 @@
 // switch is f_threshold_off == f_threshold) it switches on at f_threshold and
 // off below f_threshold_off.
 //
+// Re-planning (mission.replan, planning/replan/replanner.hpp): with a
+// Replanner attached, the supervisor tells it where the vehicle is every
+// tick and asks it at every switch-off; when it re-plans, the new plan is
+// followed from this tick on and the trajectory clock restarts on it
+// (trajectory time = t - the plan's t_start_s).
+//
 // Clock: "Let the APF method trigger at the time t_k ... the time needed for
 // the APF method to be deactivated ... t_o ... the UAV continues ...
 // following the trajectory point with state x(t_k + t_o)." The trajectory
@@ -49,6 +55,7 @@
 
 #include "core/types.hpp"
 #include "planning/apf/apf_forces.hpp"
+#include "planning/replan/replanner.hpp"
 #include "planning/toppra/trajectory.hpp"
 
 #include <string>
@@ -87,7 +94,9 @@ struct SupervisorTick {
   bool active = false;          // the APF flies this tick
   bool switched_on = false;     // ... and did not in the previous one
   bool switched_off = false;    // the previous tick flew the APF, this one follows
-  double trajectory_time_s = 0; // the trajectory clock (= mission time t)
+  double trajectory_time_s = 0; // the trajectory clock (= mission time t, or t - the re-plan's time)
+  bool replanned = false;       // a new plan starts this tick (mission.replan)
+  int plan = 0;                 // the plan in force: 0 the first, k the k-th re-plan
   double t_k_s = -1;            // start of the current (or last) activation; -1: none yet
   double t_o_s = 0;             // its length so far (or its total once it ended)
   Vec3 v_cmd_W_mps = Vec3::Zero();    // velocity readings and khatib: the command
@@ -97,7 +106,8 @@ struct SupervisorTick {
 
 struct SupervisorInput {
   double t_s = 0;                       // mission time
-  Vec3 q_W_m = Vec3::Zero();            // vehicle centre (goal point, attraction)
+  Vec3 q_W_m = Vec3::Zero();            // vehicle centre (goal point, attraction, re-plan)
+  Vec3 v_W_mps = Vec3::Zero();          // vehicle velocity (re-plan)
   Vec3 p_virtual_W_m = Vec3::Zero();    // the MPC's virtual vehicle (velocity readings)
   ApfForces forces;                     // this tick's F_rt, F_rr, F_t
   Vec3 goal_W_m = Vec3::Zero();         // the mission goal (attraction)
@@ -109,6 +119,12 @@ class ApfSupervisor {
   // trajectory must outlive the supervisor. kInvalidInput on a bad config.
   Status configure(const SupervisorConfig& config, const Trajectory* trajectory, std::vector<double> offsets_s);
   void reset();
+  // Optional: re-plan at switch-offs (it must outlive the supervisor; its
+  // first plan is the trajectory given to configure). nullptr: never.
+  void set_replanner(Replanner* replanner) { replanner_ = replanner; }
+  // The trajectory in force and the mission time its clock started at.
+  const Trajectory& trajectory() const { return *trajectory_; }
+  double trajectory_start_s() const { return t0_s_; }
 
   // One control tick: decides and fills *reference (offsets().size() samples).
   const SupervisorTick& tick(const SupervisorInput& in, std::vector<Vec3>* reference);
@@ -123,6 +139,9 @@ class ApfSupervisor {
 
   SupervisorConfig config_;
   const Trajectory* trajectory_ = nullptr;
+  const Trajectory* first_ = nullptr;
+  Replanner* replanner_ = nullptr;
+  double t0_s_ = 0.0;
   std::vector<double> offsets_s_;
   std::vector<Vec3> base_;  // work: undisplaced reference samples
   SupervisorTick last_;

@@ -6,7 +6,63 @@
 
 namespace apfsim::planning {
 
+namespace {
+
+// Second derivatives M_k at the knots of the spline through y with interval
+// lengths h. Natural end M_n = 0; natural start M_0 = 0, or clamped start
+// q'(0) = D when start_tangent points at D. Interior rows (k = 1..n-1):
+//   h_{k-1} M_{k-1} + 2 (h_{k-1} + h_k) M_k + h_k M_{k+1}
+//       = 6 [ (y_{k+1} - y_k) / h_k - (y_k - y_{k-1}) / h_{k-1} ]
+// and the clamped start's row 0 (from c_1 of segment 0 equal to D):
+//   2 h_0 M_0 + h_0 M_1 = 6 [ (y_1 - y_0) / h_0 - D ].
+// Strictly diagonally dominant tridiagonal system: Thomas algorithm.
+std::vector<Vec3> second_derivatives(const std::vector<Vec3>& y, const std::vector<double>& h,
+                                     const Vec3* start_tangent) {
+  const size_t n = h.size();
+  std::vector<Vec3> M(n + 1, Vec3::Zero());
+  const size_t first = start_tangent ? 0 : 1;  // the first unknown M_k
+  if (n < first + 1) return M;
+  const size_t m = n - first;  // unknowns M_first .. M_{n-1}
+  std::vector<double> sub(m, 0.0), diag(m), upper(m, 0.0);
+  std::vector<Vec3> rhs(m);
+  for (size_t r = 0; r < m; ++r) {
+    const size_t k = r + first;
+    if (k == 0) {
+      diag[r] = 2.0 * h[0];
+      upper[r] = h[0];
+      rhs[r] = 6.0 * ((y[1] - y[0]) / h[0] - *start_tangent);
+    } else {
+      sub[r] = h[k - 1];
+      diag[r] = 2.0 * (h[k - 1] + h[k]);
+      upper[r] = h[k];
+      rhs[r] = 6.0 * ((y[k + 1] - y[k]) / h[k] - (y[k] - y[k - 1]) / h[k - 1]);
+    }
+  }
+  for (size_t r = 1; r < m; ++r) {
+    const double w = sub[r] / diag[r - 1];
+    diag[r] -= w * upper[r - 1];
+    rhs[r] -= w * rhs[r - 1];
+  }
+  M[first + m - 1] = rhs[m - 1] / diag[m - 1];  // M_n = 0 closes the last row
+  for (size_t r = m - 1; r-- > 0;) M[first + r] = (rhs[r] - upper[r] * M[first + r + 1]) / diag[r];
+  return M;
+}
+
+}  // namespace
+
 Status CubicSplinePath::fit(const std::vector<Vec3>& points_W_m, CubicSplinePath* out) {
+  return fit_impl(points_W_m, nullptr, out);
+}
+
+Status CubicSplinePath::fit(const std::vector<Vec3>& points_W_m, const Vec3& start_tangent, CubicSplinePath* out) {
+  if (!start_tangent.allFinite()) {
+    return Status::Error(Status::Code::kNonFinite, "CubicSplinePath::fit: the start tangent is not finite");
+  }
+  return fit_impl(points_W_m, &start_tangent, out);
+}
+
+Status CubicSplinePath::fit_impl(const std::vector<Vec3>& points_W_m, const Vec3* start_tangent,
+                                 CubicSplinePath* out) {
   if (out == nullptr) return Status::Error(Status::Code::kInvalidInput, "CubicSplinePath::fit: null output");
   if (points_W_m.empty()) {
     return Status::Error(Status::Code::kInvalidInput, "CubicSplinePath::fit: need at least one point");
@@ -40,33 +96,7 @@ Status CubicSplinePath::fit(const std::vector<Vec3>& points_W_m, CubicSplinePath
   std::vector<double> h(n);
   for (size_t k = 0; k < n; ++k) h[k] = path.knots_[k + 1] - path.knots_[k];
 
-  // Second derivatives M_k at the knots; natural ends M_0 = M_n = 0.
-  // Interior rows (k = 1..n-1):
-  //   h_{k-1} M_{k-1} + 2 (h_{k-1} + h_k) M_k + h_k M_{k+1}
-  //       = 6 [ (y_{k+1} - y_k) / h_k - (y_k - y_{k-1}) / h_{k-1} ]
-  // Strictly diagonally dominant tridiagonal system: Thomas algorithm.
-  std::vector<Vec3> M(n + 1, Vec3::Zero());
-  if (n >= 2) {
-    const size_t m = n - 1;
-    std::vector<double> diag(m), upper(m);
-    std::vector<Vec3> rhs(m);
-    for (size_t r = 0; r < m; ++r) {
-      const size_t k = r + 1;
-      diag[r] = 2.0 * (h[k - 1] + h[k]);
-      upper[r] = h[k];
-      rhs[r] = 6.0 * ((y[k + 1] - y[k]) / h[k] - (y[k] - y[k - 1]) / h[k - 1]);
-    }
-    for (size_t r = 1; r < m; ++r) {
-      const double w = h[r] / diag[r - 1];  // sub-diagonal of row r is h_{k-1} = h[r]
-      diag[r] -= w * upper[r - 1];
-      rhs[r] -= w * rhs[r - 1];
-    }
-    M[m] = rhs[m - 1] / diag[m - 1];
-    for (size_t r = m - 1; r-- > 0;) {
-      M[r + 1] = (rhs[r] - upper[r] * M[r + 2]) / diag[r];
-    }
-  }
-
+  const std::vector<Vec3> M = second_derivatives(y, h, start_tangent);
   path.segments_.resize(n);
   for (size_t k = 0; k < n; ++k) {
     Segment& seg = path.segments_[k];

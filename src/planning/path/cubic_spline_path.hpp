@@ -4,7 +4,8 @@
 //   * knots s_0 = 0, s_k = s_{k-1} + |p_k - p_{k-1}|, L = s_n (total chord
 //     length). s is NOT arc length in general (it is for two points: the
 //     path is then the exact straight line with |dq/ds| = 1).
-//   * natural end conditions: q''(0) = q''(L) = 0.
+//   * natural end conditions: q''(0) = q''(L) = 0; or, for a path that
+//     starts in motion, a clamped start q'(0) = D and a natural end.
 //   * consecutive duplicates (closer than kDuplicateTolerance_m) are dropped;
 //     one distinct point gives a zero-length path that stays at the point.
 //
@@ -29,6 +30,10 @@ class CubicSplinePath {
   // Fits the spline through points_W_m (start first). Fails (out untouched)
   // on an empty list, a non-finite coordinate or a null `out`.
   static Status fit(const std::vector<Vec3>& points_W_m, CubicSplinePath* out);
+  // Same, with a clamped start: q'(0) = start_tangent (natural end). With a
+  // unit tangent, a path speed sd at s = 0 is the velocity sd start_tangent
+  // (a re-plan from a moving vehicle). Fails on a non-finite tangent.
+  static Status fit(const std::vector<Vec3>& points_W_m, const Vec3& start_tangent, CubicSplinePath* out);
 
   // Parameter range [0, L] (sum of chord lengths of the distinct points).
   double length_m() const { return knots_.empty() ? 0.0 : knots_.back(); }
@@ -59,6 +64,7 @@ class CubicSplinePath {
   };
 
   int segment_index(double s) const;  // s already clamped
+  static Status fit_impl(const std::vector<Vec3>& points_W_m, const Vec3* start_tangent, CubicSplinePath* out);
 
   std::vector<Vec3> points_;
   std::vector<double> knots_;

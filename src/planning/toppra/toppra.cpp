@@ -180,6 +180,10 @@ Status validate_inputs(const CubicSplinePath& path, const AxisLimits& limits, co
     return Status::Error(Status::Code::kInvalidInput, "plan_time_optimal: grid_intervals must be in [2, 1e7], got " +
                                                           std::to_string(options.grid_intervals));
   }
+  if (!std::isfinite(options.start_path_speed_mps) || options.start_path_speed_mps < 0.0) {
+    return Status::Error(Status::Code::kInvalidInput, "plan_time_optimal: start_path_speed_mps must be finite and >= 0, got " +
+                                                          std::to_string(options.start_path_speed_mps));
+  }
   return Status::Ok();
 }
 
@@ -302,14 +306,14 @@ Status backward_pass(const Grid& g, const AxisLimits& limits, Stage* stage, std:
   return Status::Ok();
 }
 
-// Forward greedy pass: x_0 = 0, the largest u keeping x_{i+1} in K_{i+1}; x = sd^2 [m^2/s^2].
-Status forward_pass(const Grid& g, const AxisLimits& limits, const std::vector<double>& xmax, Stage* stage,
-                    std::vector<double>* x_out) {
+// Forward greedy pass: x_0 = min(x0, xmax_0), the largest u keeping x_{i+1} in K_{i+1}; x = sd^2 [m^2/s^2].
+Status forward_pass(const Grid& g, const AxisLimits& limits, const std::vector<double>& xmax, double x0,
+                    Stage* stage, std::vector<double>* x_out) {
   const size_t n1 = g.s.size();
   const double ds = g.ds;
   std::vector<double>& x = *x_out;
   x.resize(n1);
-  x[0] = 0.0;
+  x[0] = std::min(x0, xmax[0]);
   for (size_t i = 0; i + 1 < n1; ++i) {
     build_stage(g, limits, i, stage);
     StageView::Line active{};
@@ -373,7 +377,8 @@ Status plan_time_optimal(const CubicSplinePath& path, const AxisLimits& limits, 
   std::vector<double> xmax, x;
   st = backward_pass(grid, limits, &stage, &xmax);
   if (!st.ok()) return st;
-  st = forward_pass(grid, limits, xmax, &stage, &x);
+  const double sd0 = options.start_path_speed_mps;
+  st = forward_pass(grid, limits, xmax, sd0 * sd0, &stage, &x);
   if (!st.ok()) return st;
 
   std::vector<double> sd, u, t;

@@ -7,7 +7,8 @@
 // Constraints, per axis j, with the per-axis box limits of AxisLimits:
 //   velocity      |q'_j(s) sd| <= v_j      <=>  x <= (v_j / |q'_j(s)|)^2
 //   acceleration  |q'_j(s) u + q''_j(s) x| <= a_j
-// and at rest at both ends: x_0 = x_N = 0.
+// and at rest at both ends: x_0 = x_N = 0 (or, with
+// ToppraOptions::start_path_speed_mps, x_0 = sd0^2 where the limits allow it).
 //
 // Discretisation: "interpolation" (in Pham & Pham's terms, as opposed to
 // "collocation"), extended with exact interior points. Stage i constrains the pair (u_i, x_i) at BOTH ends of
@@ -36,7 +37,7 @@
 // (crossings of one lower and one upper bound on u), O(m) per step and
 // 1-3 steps typically, with the full pairwise Fourier-Motzkin enumeration
 // as a fallback (the two agree to ~1e-16 relative).
-// Forward pass: x_0 = 0, u_i = the largest u feasible at (., x_i) with
+// Forward pass: x_0 = 0 (or sd0^2), u_i = the largest u feasible at (., x_i) with
 // x_i + 2 ds u in K_{i+1} (greedy, time-optimal on the grid).
 // Time: t_{i+1} = t_i + 2 ds / (sd_i + sd_{i+1}) (exact for constant u).
 //
@@ -56,6 +57,12 @@ struct ToppraOptions {
   // false: plain interpolation discretisation (grid ends only), for
   // comparison; keep true for flying.
   bool interior_points = true;
+  // Path speed sd at s = 0 [m/s] (a re-plan from a moving vehicle; with a
+  // unit start tangent it is the speed). The forward pass starts at
+  // x_0 = min(sd0^2, xmax_0): where the limits cannot stop the vehicle in
+  // time from sd0 (or sd0 breaks the velocity bound at s = 0), it starts at
+  // the fastest speed they can, and grid_sd()[0] tells which. 0: at rest.
+  double start_path_speed_mps = 0.0;
 };
 
 // Fits a CubicSplinePath through points_W_m (start first, then waypoints)

@@ -30,6 +30,13 @@ int Trajectory::interval_at(double t) const {
 
 void Trajectory::state_at(double t, double* s, double* sd, double* sdd, int* i) const {
   const double T = duration_s();
+  if (!u_.empty() && t == 0.0 && sd_.front() > 0.0) {  // a start in motion (a re-plan): its own speed
+    *s = 0.0;
+    *sd = sd_.front();
+    *sdd = u_.front();
+    *i = 0;
+    return;
+  }
   if (u_.empty() || !(t > 0.0)) {  // before the start (or NaN): at rest at s = 0
     *s = 0.0;
     *sd = 0.0;

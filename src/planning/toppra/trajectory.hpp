@@ -30,8 +30,10 @@ class Trajectory {
 
   double duration_s() const { return t_.empty() ? 0.0 : t_.back(); }
 
-  // Clamps t to [0, T]. Before the start: at rest at the start; past the end:
-  // at rest at the goal (v = a = j = 0). The returned t_s is the clamped time.
+  // Clamps t to [0, T]. Before the start: at rest at the start (or, for a
+  // trajectory that starts in motion, grid_sd()[0] > 0, its state at t = 0);
+  // past the end: at rest at the goal (v = a = j = 0). The returned t_s is
+  // the clamped time.
   TrajectoryPoint sample(double t_s) const;
   // Samples at t = k / rate_hz for k = 0, 1, ... while t < T, plus a final
   // sample exactly at T. rate_hz <= 0 (or NaN) gives an empty vector.

@@ -1,0 +1,9 @@
+name: bad_input
+uav:
+  start: [0, 0, 2]
+  v_max: [2.0, 2.0, 1.0]
+  a_max: [1.0, 1.0, 0.5]
+mission:
+  waypoints: [[30, 0, 2]]
+  replan: after_apf
+  replan_distance: -1
