@@ -85,19 +85,14 @@ planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
   return p;
 }
 
+// The scenario's supervisor section, with the members other sections decide.
 planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method m) {
-  planning::SupervisorConfig c;
-  c.command = s.apf.command;
-  c.velocity_gain = s.apf.velocity_gain;
-  c.saturation = s.apf.velocity_saturation;
+  planning::SupervisorConfig c = s.apf.supervisor;
   c.v_max_mps = s.uav.limits.v_max_mps;
   c.f_threshold = s.apf.forces.f_threshold;
   c.f_threshold_off = s.apf.f_threshold_off_value();
   c.ground = s.ground;
-  c.min_altitude_m = s.apf.min_altitude_m;
   c.attraction = m == Method::kKhatib;
-  c.k_att_per_s = s.apf.k_att;
-  c.att_max_mps = s.apf.att_max_mps;
   return c;
 }
 

@@ -185,7 +185,7 @@ int run_reproduce(const ReproduceOptions& o) {
       return 2;
     }
     names.push_back(s.name);
-    if (command.empty()) command = planning::apf_command_name(s.apf.command);
+    if (command.empty()) command = planning::apf_command_name(s.apf.supervisor.command);
   }
   b.overrides = overrides;
   b.methods = {Method::kModified, Method::kConventional};

@@ -75,20 +75,17 @@ struct ApfSpec {
   // f_threshold, the paper's single threshold.
   std::optional<double> f_threshold_off;
   double f_threshold_off_value() const { return f_threshold_off ? *f_threshold_off : forces.f_threshold; }
-  // How F_t becomes motion (planning/apf/supervisor.hpp, README "apf.command").
-  planning::ApfCommand command = planning::ApfCommand::kVelocityCorrection;
+  // The supervisor's own config (planning/apf/supervisor.hpp, with its
+  // defaults): its keys are apf.command, velocity_gain, velocity_saturation,
+  // min_altitude, k_att and att_max. Its other members come from the other
+  // sections and are set by the run: v_max (uav.v_max), the thresholds
+  // (f_threshold, f_threshold_off), ground (world.ground) and attraction
+  // (the khatib method).
+  planning::SupervisorConfig supervisor;
   // Where Eqs. 3 and 6 are evaluated: at the LiDAR origin the cloud was seen
   // from (q_o is the cluster point nearest that same origin), or at the
   // centre of mass (the first wave's choice: biased downward, README).
   ForcePoint evaluate_at = ForcePoint::kSensor;
-  double velocity_gain = 1.0;  // m/s per unit of F_t while the APF flies: v = gain * F_t, saturated at v_max (1: the paper's mapping)
-  // How gain * F_t is brought inside the v_max box: per_axis clips each
-  // axis (the direction can turn by up to 45 deg); direction scales the
-  // whole vector, keeping the direction F_t points in.
-  planning::VelocitySaturation velocity_saturation = planning::VelocitySaturation::kPerAxis;
-  double min_altitude_m = 1.0;  // the APF never commands a descent below this height (the ground is not a cluster)
-  double k_att = 1.0;        // khatib method only: attractive gain, m/s per m
-  double att_max_mps = 2.0;  // khatib method only: attractive force saturation
   // An extension (issue #13), not the paper: each tracked cluster's points
   // are moved along its estimated velocity by this look-ahead before Eqs. 3
   // and 6 are evaluated (0: the paper's static method).

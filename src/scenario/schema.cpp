@@ -102,7 +102,7 @@ const Names<RayCasterKind>& raycaster_names() {
   return t;
 }
 
-// A choice key on an enum member: CHOICE(apf.command, command_names) gives
+// A choice key on an enum member: CHOICE(apf.supervisor.command, command_names) gives
 // the names, the getter and the setter.
 #define CHOICE(expr, table)                                                            \
   names_of(table()), [](const Scenario& s) -> Value { return name_of(table(), s.expr); }, \
@@ -266,17 +266,17 @@ void apf_keys(Builder& b) {
     k.default_doc = "f_threshold";
     k.resolved = [](const Scenario& s) -> Value { return s.apf.f_threshold_off_value(); };
   }
-  b.choice("command", "how F_t becomes motion (see \"The APF supervisor\")", CHOICE(apf.command, command_names));
+  b.choice("command", "how F_t becomes motion (see \"The APF supervisor\")", CHOICE(apf.supervisor.command, command_names));
   b.choice("evaluate_at", "the point q of Eqs. 3 and 6", CHOICE(apf.evaluate_at, force_point_names));
   b.choice("obstacle_point", "the point q_o of each cluster in Eqs. 3 and 6", CHOICE(apf.forces.obstacle_point, obstacle_point_names));
   b.number("d_min", "m", 0.0, 10.0, true, "floor on d in the force laws (never NaN)", FIELD(apf.forces.d_min_m));
   b.number("velocity_gain", "(m/s) or m per unit of F_t", 0.0, 1e6, true, "scales F_t in the command; 1 is literal",
-           FIELD(apf.velocity_gain));
-  b.choice("velocity_saturation", "how a velocity command is kept within v_max", CHOICE(apf.velocity_saturation, saturation_names));
+           FIELD(apf.supervisor.velocity_gain));
+  b.choice("velocity_saturation", "how a velocity command is kept within v_max", CHOICE(apf.supervisor.saturation, saturation_names));
   b.number("min_altitude", "m", 0.0, 1e4, false, "the APF never commands a descent below this height (0: off)",
-           FIELD(apf.min_altitude_m));
-  b.number("k_att", "(m/s)/m", 0.0, 1e6, false, "khatib only: attractive gain", FIELD(apf.k_att));
-  b.number("att_max", "m/s", 0.0, 100.0, true, "khatib only: attractive saturation", FIELD(apf.att_max_mps));
+           FIELD(apf.supervisor.min_altitude_m));
+  b.number("k_att", "(m/s)/m", 0.0, 1e6, false, "khatib only: attractive gain", FIELD(apf.supervisor.k_att_per_s));
+  b.number("att_max", "m/s", 0.0, 100.0, true, "khatib only: attractive saturation", FIELD(apf.supervisor.att_max_mps));
   b.number("lookahead_s", "s", 0.0, 60.0, false,
            "extension, not the paper: q_o moved along the cluster's tracked velocity by this (0: static)",
            FIELD(apf.lookahead_s));

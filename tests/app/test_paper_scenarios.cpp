@@ -75,5 +75,5 @@ TEST(PaperScenarios, S3CylindersConventionalShouldNotDiveIntoTheGround) {
   EXPECT_NE(r.summary.collision_obstacle, -1) << r.summary.message;
   double z_min = 1e9;
   for (const auto& row : r.log) z_min = std::min(z_min, row.p_W_m.z());
-  EXPECT_GT(z_min, s.apf.min_altitude_m - 0.3);
+  EXPECT_GT(z_min, s.apf.supervisor.min_altitude_m - 0.3);
 }

@@ -74,19 +74,23 @@ enum class VelocitySaturation { kPerAxis, kDirection };
 // tightest axis sits at its limit (the direction is kept).
 Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, VelocitySaturation mode);
 
+// The scenario's apf section holds one (scenario::ApfSpec::supervisor):
+// command, velocity_gain, saturation, min_altitude_m, k_att_per_s and
+// att_max_mps are its keys; v_max_mps, the thresholds, ground and attraction
+// come from other sections and are set by the run.
 struct SupervisorConfig {
-  ApfCommand command = ApfCommand::kVelocityCorrection;
-  double velocity_gain = 1.0;  // (m/s) or m per unit of F_t, see the header
-  VelocitySaturation saturation = VelocitySaturation::kPerAxis;
-  Vec3 v_max_mps = Vec3::Constant(2.0);  // the scenario's per-axis limits
-  double f_threshold = 0.2;      // switch on at |F_t| >= this
-  double f_threshold_off = 0.2;  // switch off at |F_t| < this (<= f_threshold)
-  bool ground = true;            // the altitude floor applies only with a ground
-  double min_altitude_m = 1.0;   // 0: no floor
+  ApfCommand command = ApfCommand::kVelocityCorrection;  // apf.command
+  double velocity_gain = 1.0;  // apf.velocity_gain: (m/s) or m per unit of F_t, see the header
+  VelocitySaturation saturation = VelocitySaturation::kPerAxis;  // apf.velocity_saturation
+  Vec3 v_max_mps = Vec3::Constant(2.0);  // the run sets uav.v_max
+  double f_threshold = 0.2;      // the run sets apf.f_threshold: switch on at |F_t| >= this
+  double f_threshold_off = 0.2;  // the run sets apf.f_threshold_off: switch off at |F_t| < this (<= f_threshold)
+  bool ground = true;            // the run sets world.ground: the altitude floor applies only with a ground
+  double min_altitude_m = 1.0;   // apf.min_altitude; 0: no floor
   // The khatib baseline: attraction to the goal, always active.
-  bool attraction = false;
-  double k_att_per_s = 1.0;      // (m/s) per m
-  double att_max_mps = 2.0;
+  bool attraction = false;       // the run sets it for the khatib method
+  double k_att_per_s = 1.0;      // apf.k_att: (m/s) per m
+  double att_max_mps = 2.0;      // apf.att_max
 };
 
 // What the supervisor decided in one tick (logged by the run loop).
