@@ -41,8 +41,7 @@ const std::vector<RotorKey>& rotor_keys() {
   return k;
 }
 
-void read(const std::string& path, RotorConstants* out) {
-  const std::string text = detail::read_yaml_file(path, "rotor constants file not found beside the URDF");
+void read_text(const std::string& text, const std::string& path, RotorConstants* out) {
   if (text.size() > limits::kMaxFileBytes) {
     throw ReadError(path + ": (file): " + detail::too_large_problem("a rotor constants file"));
   }
@@ -71,6 +70,29 @@ void read(const std::string& path, RotorConstants* out) {
   *out = std::move(rc);
 }
 
+// The loader's catch-all, as the scenario loader's: every failure is one line naming the file.
+template <class F>
+Status guarded(const std::string& path, F&& read) {
+  auto one_line = [](std::string m) {
+    for (char& c : m) {
+      if (c == '\n' || c == '\r') c = ' ';
+    }
+    return Status::Error(Status::Code::kInvalidInput, m);
+  };
+  try {
+    read();
+  } catch (const ReadError& e) {
+    return one_line(e.what());
+  } catch (const YAML::Exception& e) {
+    return one_line(path + ": (file): " + e.msg);
+  } catch (const std::bad_alloc&) {
+    return one_line(path + ": (file): out of memory while loading");
+  } catch (const std::exception& e) {
+    return one_line(path + ": (file): " + e.what());
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 std::string rotors_path_for(const std::string& urdf_path) {
@@ -78,12 +100,13 @@ std::string rotors_path_for(const std::string& urdf_path) {
 }
 
 Status load_rotor_constants(const std::string& path, RotorConstants* out) {
-  try {
-    read(path, out);
-  } catch (const ReadError& e) {
-    return Status::Error(Status::Code::kInvalidInput, e.what());
-  }
-  return Status::Ok();
+  return guarded(path, [&] {
+    read_text(detail::read_yaml_file(path, "rotor constants file not found beside the URDF"), path, out);
+  });
+}
+
+Status load_rotor_constants_from_string(const std::string& text, const std::string& path, RotorConstants* out) {
+  return guarded(path, [&] { read_text(text, path, out); });
 }
 
 std::string rotor_schema_markdown() {

@@ -15,6 +15,8 @@ std::string rotors_path_for(const std::string& urdf_path);
 // Reads and validates a rotor constants file. On error the one-line message
 // is "<path>: <key>: <problem>".
 Status load_rotor_constants(const std::string& path, RotorConstants* out);
+// Same, from text already read (`path` names it in messages; the fuzz target).
+Status load_rotor_constants_from_string(const std::string& text, const std::string& path, RotorConstants* out);
 
 // The rotors.yaml keys as a Markdown table (key, type, unit, default, range, meaning).
 std::string rotor_schema_markdown();

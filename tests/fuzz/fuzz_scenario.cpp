@@ -9,6 +9,10 @@
 //  - a failure is one line that starts with "<file>: ";
 //  - a success writes a resolved YAML that loads again and resolves to the
 //    same text.
+// An input whose first line is "#rotors" is a rotors.yaml instead (the
+// rotor constants beside a URDF): a failure is one line naming the file, a
+// success holds finite constants inside their ranges and at least 3 rotors.
+#include "scenario/rotors.hpp"
 #include "scenario/scenario.hpp"
 
 #include <cstdint>
@@ -27,12 +31,35 @@ namespace {
   __builtin_trap();
 }
 
+void check_rotors(const std::string& text) {
+  using namespace apfsim;
+  static const std::string kPath = std::string(APFSIM_SOURCE_DIR) + "/assets/kopterworx/fuzz_rotors.yaml";
+  RotorConstants rc;
+  const Status st = scenario::load_rotor_constants_from_string(text, kPath, &rc);
+  if (!st.ok()) {
+    if (st.message.find('\n') != std::string::npos || st.message.find('\r') != std::string::npos) {
+      broken("rotors: error message is more than one line", st.message);
+    }
+    if (st.message.rfind(kPath + ": ", 0) != 0) broken("rotors: error message does not start with the file", st.message);
+    return;
+  }
+  const bool in_range = rc.thrust_max_N > 0 && rc.thrust_max_N <= 1e4 && rc.time_constant_s > 0 &&
+                        rc.time_constant_s <= 10 && rc.drag_torque_coeff_m > 0 && rc.drag_torque_coeff_m <= 1 &&
+                        rc.linear_drag_Nspm.allFinite() && (rc.linear_drag_Nspm.array() >= 0).all() &&
+                        (rc.linear_drag_Nspm.array() <= 1e3).all() && rc.spin_dir.size() >= 3;
+  if (!in_range) broken("rotors: accepted constants outside their ranges", text);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace apfsim;
   static const std::string kPath = std::string(APFSIM_SOURCE_DIR) + "/scenarios/fuzz_input.yaml";
   const std::string text(reinterpret_cast<const char*>(data), size);
+  if (text.rfind("#rotors", 0) == 0) {
+    check_rotors(text);
+    return 0;
+  }
   std::vector<scenario::Override> overrides;
   for (size_t at = text.find("#set "); at != std::string::npos && overrides.size() < 8; at = text.find("#set ", at + 1)) {
     if (at != 0 && text[at - 1] != '\n') continue;
