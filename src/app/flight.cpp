@@ -18,61 +18,6 @@
 
 namespace apfsim::app {
 
-bool parse_method(const std::string& s, Method* out) {
-  if (s == "modified") *out = Method::kModified;
-  else if (s == "conventional") *out = Method::kConventional;
-  else if (s == "khatib") *out = Method::kKhatib;
-  else return false;
-  return true;
-}
-
-bool parse_fault(const std::string& text, FaultInjection* out, std::string* err) {
-  const size_t at = text.find('@');
-  const std::string kind = text.substr(0, at);
-  FaultInjection f;
-  if (kind == "state") f.kind = FaultInjection::Kind::kVehicleState;
-  else if (kind == "reference") f.kind = FaultInjection::Kind::kReference;
-  else if (kind == "attitude") f.kind = FaultInjection::Kind::kAttitude;
-  else {
-    *err = "'" + text + "': the kind must be state, reference or attitude (KIND@SECONDS)";
-    return false;
-  }
-  if (at == std::string::npos) {
-    *err = "'" + text + "': missing @SECONDS (KIND@SECONDS, e.g. state@2.5)";
-    return false;
-  }
-  const std::string num = text.substr(at + 1);
-  char* end = nullptr;
-  const double t = num.empty() ? std::nan("") : std::strtod(num.c_str(), &end);
-  if (num.empty() || end != num.c_str() + num.size() || !std::isfinite(t) || t < 0.0) {
-    *err = "'" + text + "': the time must be a finite number of seconds >= 0";
-    return false;
-  }
-  f.at_s = t;
-  *out = f;
-  return true;
-}
-
-const char* run_status_name(RunStatus s) {
-  switch (s) {
-    case RunStatus::kReachedGoal: return "reached_goal";
-    case RunStatus::kCollision: return "collision";
-    case RunStatus::kTimeout: return "timeout";
-    case RunStatus::kDiverged: return "diverged";
-    case RunStatus::kInterrupted: return "interrupted";
-  }
-  return "?";
-}
-
-std::string method_name(Method m) {
-  switch (m) {
-    case Method::kModified: return "modified";
-    case Method::kConventional: return "conventional";
-    case Method::kKhatib: return "khatib";
-  }
-  return "?";
-}
-
 Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
   return planning::plan_time_optimal(s.route_W_m(), s.uav.limits, planning::ToppraOptions{}, out);
 }

@@ -90,6 +90,20 @@ Vec3 ApfSupervisor::floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>
   return o;
 }
 
+void ApfSupervisor::replan(const SupervisorInput& in, SupervisorTick* k) {
+  k->replanned = false;
+  if (replanner_ == nullptr) return;
+  replanner_->observe(in.q_W_m);
+  if (!k->switched_off) return;
+  const Vec3 x_planned = trajectory_->sample(in.t_s - t0_s_).p_W_m;  // x(t_k + t_o)
+  if (const Plan* p = replanner_->on_apf_off(in.t_s, in.q_W_m, in.v_W_mps, x_planned)) {
+    trajectory_ = &p->trajectory;
+    t0_s_ = p->t_start_s;
+    k->replanned = true;
+    k->plan = p->index;
+  }
+}
+
 const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector<Vec3>* reference) {
   SupervisorTick& k = last_;
   const double t = in.t_s;
@@ -112,19 +126,7 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
     k.t_o_s = t - k.t_k_s;  // the APF flew from t_k to t_k + t_o = t
   }
   k.active = active;
-  k.replanned = false;
-  if (replanner_ != nullptr) {
-    replanner_->observe(in.q_W_m);
-    if (k.switched_off) {
-      const Vec3 x_planned = trajectory_->sample(t - t0_s_).p_W_m;  // x(t_k + t_o)
-      if (const Plan* p = replanner_->on_apf_off(t, in.q_W_m, in.v_W_mps, x_planned)) {
-        trajectory_ = &p->trajectory;
-        t0_s_ = p->t_start_s;
-        k.replanned = true;
-        k.plan = p->index;
-      }
-    }
-  }
+  replan(in, &k);
   const double tt = t - t0_s_;  // the trajectory clock
   k.trajectory_time_s = tt;  // the clock runs: on deactivation, x(t_k + t_o) = x(t)
   k.v_cmd_W_mps.setZero();

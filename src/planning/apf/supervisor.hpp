@@ -138,6 +138,8 @@ class ApfSupervisor {
   const std::vector<double>& offsets_s() const { return offsets_s_; }
 
  private:
+  // At a switch-off, asks the replanner (if any) and adopts its new plan.
+  void replan(const SupervisorInput& in, SupervisorTick* k);
   Vec3 floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const;
   Vec3 floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const;
 
