@@ -15,6 +15,7 @@ namespace {
 using detail::fmt;
 using detail::ReadError;
 using detail::Section;
+using detail::guarded;
 
 // One number or [x, y, z] key of rotors.yaml.
 struct RotorKey {
@@ -68,29 +69,6 @@ void read_text(const std::string& text, const std::string& path, RotorConstants*
   spins.finish();
   top.finish();
   *out = std::move(rc);
-}
-
-// The loader's catch-all, as the scenario loader's: every failure is one line naming the file.
-template <class F>
-Status guarded(const std::string& path, F&& read) {
-  auto one_line = [](std::string m) {
-    for (char& c : m) {
-      if (c == '\n' || c == '\r') c = ' ';
-    }
-    return Status::Error(Status::Code::kInvalidInput, m);
-  };
-  try {
-    read();
-  } catch (const ReadError& e) {
-    return one_line(e.what());
-  } catch (const YAML::Exception& e) {
-    return one_line(path + ": (file): " + e.msg);
-  } catch (const std::bad_alloc&) {
-    return one_line(path + ": (file): out of memory while loading");
-  } catch (const std::exception& e) {
-    return one_line(path + ": (file): " + e.what());
-  }
-  return Status::Ok();
 }
 
 }  // namespace

@@ -330,45 +330,7 @@ bool parse_override(const std::string& text, Override* out, std::string* error) 
   return true;
 }
 
-namespace {
-
-// The message as printed: one line, bounded.
-Status one_line_error(const std::string& message) {
-  std::string m;
-  for (const char c : message) {
-    if (c == '\n') {
-      m += "\\n";
-    } else if (c == '\r') {
-      m += "\\r";
-    } else if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
-      m += ' ';
-    } else {
-      m += c;
-    }
-  }
-  if (m.size() > 4000) m = m.substr(0, 4000) + "...";
-  return Status::Error(Status::Code::kInvalidInput, m);
-}
-
-template <class F>
-Status guarded(const std::string& path, F&& load) {
-  try {
-    load();
-  } catch (const LoadError& e) {
-    return one_line_error(e.what());
-  } catch (const YAML::Exception& e) {
-    return one_line_error(path + ": (file): " + e.msg);
-  } catch (const std::bad_alloc&) {
-    return one_line_error(path + ": (file): out of memory while loading");
-  } catch (const std::exception& e) {
-    return one_line_error(path + ": (file): " + e.what());
-  } catch (...) {
-    return one_line_error(path + ": (file): unexpected error while loading");
-  }
-  return Status::Ok();
-}
-
-}  // namespace
+using detail::guarded;
 
 Status load_scenario(const std::string& path, const std::vector<Override>& overrides, Scenario* out) {
   return guarded(path, [&] {

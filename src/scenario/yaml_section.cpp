@@ -246,4 +246,21 @@ void Section::finish() const {
   }
 }
 
+Status one_line_error(const std::string& message) {
+  std::string m;
+  for (const char c : message) {
+    if (c == '\n') {
+      m += "\\n";
+    } else if (c == '\r') {
+      m += "\\r";
+    } else if (static_cast<unsigned char>(c) < 0x20 && c != '\t') {
+      m += ' ';
+    } else {
+      m += c;
+    }
+  }
+  if (m.size() > 4000) m = m.substr(0, 4000) + "...";
+  return Status::Error(Status::Code::kInvalidInput, m);
+}
+
 }  // namespace apfsim::scenario::detail

@@ -84,4 +84,29 @@ class Section {
   std::set<std::string> known_;
 };
 
+// The message as printed: one line (newlines shown as \n, other control
+// characters as spaces), at most about 4000 bytes.
+Status one_line_error(const std::string& message);
+
+// Runs `load` and turns whatever it throws into one line naming `path`: a
+// ReadError's own message, or "<path>: (file): <what happened>". What every
+// loader (scenario files, rotors.yaml) returns.
+template <class F>
+Status guarded(const std::string& path, F&& load) {
+  try {
+    load();
+  } catch (const ReadError& e) {
+    return one_line_error(e.what());
+  } catch (const YAML::Exception& e) {
+    return one_line_error(path + ": (file): " + e.msg);
+  } catch (const std::bad_alloc&) {
+    return one_line_error(path + ": (file): out of memory while loading");
+  } catch (const std::exception& e) {
+    return one_line_error(path + ": (file): " + e.what());
+  } catch (...) {
+    return one_line_error(path + ": (file): unexpected error while loading");
+  }
+  return Status::Ok();
+}
+
 }  // namespace apfsim::scenario::detail
