@@ -8,3 +8,14 @@ foreach(layer core planning control lidar perception sim render scenario app)
     add_subdirectory(${layer})
   endif()
 endforeach()
+
+# The README's Slurm job array on a private single-node Slurm
+# (tools/slurm_test.sh); skipped where slurm-wlm or munge is not installed,
+# and left out of the sanitizer build (tools/test.sh --sanitize), whose
+# flights are ~10x slower and add nothing to what it checks.
+if(NOT APFSIM_SANITIZE)
+  add_test(NAME Slurm.JobArrayOfTheReadmeMergesToTheUnshardedReport
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tools/slurm_test.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(Slurm.JobArrayOfTheReadmeMergesToTheUnshardedReport PROPERTIES
+                       LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()

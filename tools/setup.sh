@@ -21,6 +21,7 @@ PACKAGES=(
   libcli11-dev             # app: the command line (CLI11, header-only)
   libfmt-dev               # app: numbers, messages and output lines
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
+  slurm-wlm munge          # tools/slurm_test.sh: the README's job array on a private Slurm
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

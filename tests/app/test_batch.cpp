@@ -360,3 +360,23 @@ TEST(Generate, WritesAnOrdinaryScenarioThatReplaysTheWorld) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(run("generate " + scenario_file()).code, 2);
 }
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+}  // namespace
+
+// The README's Slurm section is exactly the script tools/slurm_test.sh submits.
+TEST(SlurmDocs, ReadmeShowsTheScriptTheSlurmTestSubmits) {
+  const std::string readme = slurp(apfsim::test::source_path("README.md"));
+  const std::string script = slurp(apfsim::test::source_path("tools/slurm_batch.sh"));
+  ASSERT_FALSE(script.empty());
+  const std::string begin = "<!-- tools/slurm_batch.sh: begin -->\n```sh\n", end = "```\n<!-- tools/slurm_batch.sh: end -->";
+  const size_t a = readme.find(begin), b = readme.find(end);
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), script);
+  EXPECT_NE(slurp(apfsim::test::source_path("tools/slurm_test.sh")).find("tools/slurm_batch.sh\")"), std::string::npos);
+}
