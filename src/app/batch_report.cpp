@@ -19,7 +19,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int method_rank(Method m) { return static_cast<int>(m); }
+// Reports list methods in registry order: the built-ins first, as the first wave did.
+int method_rank(const Method& m) {
+  const std::vector<planning::MethodInfo> all = planning::registered_methods();
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (all[i].name == m.name()) return static_cast<int>(i);
+  }
+  return static_cast<int>(all.size());
+}
 
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;

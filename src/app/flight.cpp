@@ -24,12 +24,6 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
 
 namespace {
 
-planning::ApfParams apf_params(const scenario::Scenario& s, Method m) {
-  planning::ApfParams p = s.apf.forces;
-  if (m != Method::kModified) p.k_rr = 0.0;  // conventional and khatib: translational only
-  return p;
-}
-
 // The scenario's supervisor section, with the members other sections decide.
 planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method m) {
   planning::SupervisorConfig c = s.apf.supervisor;
@@ -87,9 +81,10 @@ class FlightLoop {
   // The forces at the point the cloud is seen from (or the centre of mass,
   // apf.evaluate_at), the supervisor's switch and the MPC reference.
   bool supervise(double t, const VehicleState& x, bool fault_now, LogRow* row);
-  // apf.lookahead_s (an extension): each tracked cluster moved along its
-  // estimated velocity by the look-ahead.
-  std::vector<PerceivedObstacle> looked_ahead() const;
+  planning::MethodContext method_context() const;
+  // The observation the method sees this tick.
+  const planning::MethodObservation& observe(double t, const VehicleState& x, const TrajectoryPoint& planned,
+                                             double phi);
   void log_tick(long k, double t, const VehicleState& x, const TrajectoryPoint& planned, bool active,
                 const Status& mpc_status, LogRow* row);
   // Diverged, reached the goal, interrupted, or out of time: kStop.
@@ -110,7 +105,9 @@ class FlightLoop {
   std::unique_ptr<sim::PhysicsWorld> physics_;
   std::unique_ptr<Sensing> sensing_;
   FlightStack stack_;
-  planning::ApfParams apf_;
+  std::unique_ptr<planning::AvoidanceMethod> method_;  // the --method, from the registry
+  planning::MethodObservation obs_;
+  std::vector<Vec3> route_;  // start followed by the waypoints
   std::optional<planning::TrajectoryHeading> heading_;
   planning::ApfSupervisor supervisor_;
   planning::Replanner replanner_;  // mission.replan (never: only watches the waypoints)
@@ -166,7 +163,15 @@ Status FlightLoop::configure_controllers() {
     return Status::Error(st.code, s_.path + ": " + st.message);
   }
   stack_.reset(physics_->state(), s_.uav.start_yaw_rad);
-  apf_ = apf_params(s_, options_.method);
+  const planning::MethodInfo* info = planning::find_method(method_name(options_.method));
+  if (info == nullptr) {
+    return Status::Error(Status::Code::kInvalidInput, "no method named " + method_name(options_.method));
+  }
+  method_ = info->factory();
+  if (Status st = method_->reset(method_context()); !st.ok()) {
+    return Status::Error(st.code, s_.path + ": apf: " + st.message);
+  }
+  out_->diagnostic_names = method_->diagnostic_names();
   heading_.emplace(out_->trajectory, s_.route_W_m());
   if (Status st = supervisor_.configure(supervisor_config(s_, options_.method), &out_->trajectory,
                                         stack_.reference_offsets_s());
@@ -204,6 +209,7 @@ Status FlightLoop::setup() {
   if (Status st = build_world(); !st.ok()) return st;
   if (Status st = configure_controllers(); !st.ok()) return st;
   goal_ = s_.goal_W_m();
+  route_ = s_.route_W_m();
   dt_c_ = 1.0 / s_.sim.control_rate_hz;
   substeps_ = static_cast<int>(std::lround(s_.sim.physics_rate_hz / s_.sim.control_rate_hz));
   scan_every_ = sensing_ ? static_cast<int>(std::lround(s_.sim.control_rate_hz / s_.sensor.rate_hz)) : 0;
@@ -231,42 +237,52 @@ void FlightLoop::perceive(long k, double t, const VehicleState& x) {
   ++sum_.scans;
 }
 
-std::vector<PerceivedObstacle> FlightLoop::looked_ahead() const {
-  std::vector<PerceivedObstacle> out = obstacles_;
-  for (PerceivedObstacle& o : out) {
-    if (o.track < 0) continue;
-    const Vec3 shift = s_.apf.lookahead_s * o.velocity_W_mps;
-    o.centroid_W_m += shift;
-    o.nearest_W_m += shift;
-    o.min_W_m += shift;
-    o.max_W_m += shift;
-  }
-  return out;
+planning::MethodContext FlightLoop::method_context() const {
+  planning::MethodContext c;
+  c.forces = s_.apf.forces;
+  c.supervisor = supervisor_config(s_, Method::kModified);  // the method decides attraction itself
+  c.lookahead_s = s_.apf.lookahead_s;
+  c.evaluate_at_sensor = s_.apf.evaluate_at == scenario::ForcePoint::kSensor;
+  c.limits = s_.uav.limits;
+  c.route_W_m = s_.route_W_m();
+  c.offsets_s = stack_.reference_offsets_s();
+  return c;
+}
+
+const planning::MethodObservation& FlightLoop::observe(double t, const VehicleState& x,
+                                                       const TrajectoryPoint& planned, double phi) {
+  planning::MethodObservation& o = obs_;
+  o.t_s = t;
+  o.state = x;
+  o.p_sensor_W_m = x.p_W_m + x.q_WB.toRotationMatrix() * vehicle_.params.p_B_lidar_m;
+  o.p_virtual_W_m = stack_.setpoint().p_W_m;
+  o.plan = &supervisor_.trajectory();
+  o.plan_time_s = t - supervisor_.trajectory_start_s();
+  o.planned = planned;
+  o.phi_rad = phi;
+  o.obstacles = &obstacles_;
+  o.goal_W_m = goal_;
+  const long next = std::min<long>(replanner_.next_waypoint(), static_cast<long>(route_.size()));
+  o.waypoints_W_m.assign(route_.begin() + next, route_.end());
+  return o;
 }
 
 bool FlightLoop::supervise(double t, const VehicleState& x, bool fault_now, LogRow* row) {
   const TrajectoryPoint planned_now = supervisor_.trajectory().sample(t - supervisor_.trajectory_start_s());
   const double phi = (*heading_)(planned_now, x.p_W_m);
-  const Vec3 q_apf = s_.apf.evaluate_at == scenario::ForcePoint::kCentreOfMass
-                         ? x.p_W_m
-                         : Vec3(x.p_W_m + x.q_WB.toRotationMatrix() * vehicle_.params.p_B_lidar_m);
-  const planning::ApfForces f =
-      planning::compute_repulsive_forces(q_apf, phi, s_.apf.lookahead_s > 0.0 ? looked_ahead() : obstacles_, apf_);
-  row->f_rt = f.f_rt;
-  row->f_rr = f.f_rr;
-  row->f_t = f.f_t;
-  row->f_t_norm = f.f_t.norm();
+  const planning::MotionCommand cmd = method_->command(observe(t, x, planned_now, phi));
+  if (const planning::ApfForces* f = method_->apf_forces()) {
+    row->f_rt = f->f_rt;
+    row->f_rr = f->f_rr;
+    row->f_t = f->f_t;
+    row->f_t_norm = f->f_t.norm();
+  }
+  if (!out_->diagnostic_names.empty()) row->diagnostics = method_->diagnostics();
   row->phi_rad = phi;
   row->clusters = static_cast<int>(obstacles_.size());
 
-  planning::SupervisorInput sin;
-  sin.t_s = t;
-  sin.q_W_m = x.p_W_m;
-  sin.v_W_mps = x.v_W_mps;
-  sin.p_virtual_W_m = stack_.setpoint().p_W_m;
-  sin.forces = f;
-  sin.goal_W_m = goal_;
-  const planning::SupervisorTick& decision = supervisor_.tick(sin, &reference_);
+  const planning::SupervisorTick& decision =
+      supervisor_.execute(t, cmd, x.p_W_m, x.v_W_mps, stack_.setpoint().p_W_m, &reference_);
   row->apf_active = decision.active;
   if (decision.replanned) adopt_replan(decision);
   row->plan = decision.plan;

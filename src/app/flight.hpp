@@ -16,12 +16,28 @@
 
 namespace apfsim::app {
 
-enum class Method { kModified, kConventional, kKhatib };
+// An avoidance method, by its registered name (planning/method/
+// avoidance_method.hpp: the built-ins modified, conventional and khatib, and
+// any registered later). Parsed once at the CLI and file boundary.
+class Method {
+ public:
+  Method() = default;  // modified
+  static const Method kModified, kConventional, kKhatib;
+  const std::string& name() const { return name_; }
+  bool operator==(const Method& o) const { return name_ == o.name_; }
+  bool operator!=(const Method& o) const { return name_ != o.name_; }
+
+ private:
+  explicit Method(std::string name) : name_(std::move(name)) {}
+  friend bool parse_method(const std::string& s, Method* out);
+  std::string name_ = "modified";
+};
 // How a run ended; the names are the `status` of summary.json.
 enum class RunStatus { kReachedGoal, kCollision, kTimeout, kDiverged, kInterrupted };
 const char* run_status_name(RunStatus s);
+// True (and *out set) when s names a registered method.
 bool parse_method(const std::string& s, Method* out);
-std::string method_name(Method m);
+std::string method_name(const Method& m);
 
 // One 100 Hz log row. Units are in the CSV header (log_csv_header()).
 struct LogRow {
@@ -38,6 +54,7 @@ struct LogRow {
   int mpc_status = 0;       // 0 ok, else Status::Code of the tick
   double sp_yaw_rad = 0;    // the setpoint's heading (uav.yaw)
   int plan = 0;             // the plan in force: 0 the first, k after the k-th re-plan (mission.replan)
+  std::vector<double> diagnostics;  // the method's named diagnostics (m_<name> columns), if it has any
 };
 
 struct RunSummary {
@@ -102,6 +119,7 @@ struct RunResult {
   std::vector<ObstacleSample> obstacle_log;           // 10 Hz, moving obstacles only
   std::vector<TrackSample> track_log;                 // every scan, the tracks it updated
   std::vector<ReplanRecord> replans;                  // mission.replan: the later plans, in order
+  std::vector<std::string> diagnostic_names;          // the method's diagnostics: log.csv columns m_<name>
   double resolved_time_limit_s = 0;
 };
 
@@ -133,7 +151,8 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out);
 
 Status run_flight(const scenario::Scenario& s, const RunOptions& options, RunResult* out);
 
-std::string log_csv_header();
+// The header; a method's diagnostics add columns m_<name> at the end.
+std::string log_csv_header(const std::vector<std::string>& diagnostic_names = {});
 std::string log_csv_row(const LogRow& r);
 // obstacles.csv: header t_s,obstacle,x_m,y_m,z_m, one row per sample.
 std::string obstacles_csv(const std::vector<ObstacleSample>& rows);

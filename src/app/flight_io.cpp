@@ -10,13 +10,24 @@
 
 namespace apfsim::app {
 
-std::string log_csv_header() {
+namespace {
+std::string log_csv_header_fixed() {
   return "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,roll_rad,pitch_rad,yaw_rad,"
          "sp_x_m,sp_y_m,sp_z_m,sp_vx_mps,sp_vy_mps,sp_vz_mps,sp_ax_mps2,sp_ay_mps2,sp_az_mps2,"
          "plan_x_m,plan_y_m,plan_z_m,"
          "f_rt_x,f_rt_y,f_rt_z,f_rr_x,f_rr_y,f_rr_z,f_t_x,f_t_y,f_t_z,f_t_norm,apf_active,clusters,"
          "clearance_m,phi_rad,mpc_status,sp_yaw_rad,plan\n";
 }
+}  // namespace
+
+std::string log_csv_header(const std::vector<std::string>& diagnostic_names) {
+  std::string h = log_csv_header_fixed();
+  if (diagnostic_names.empty()) return h;
+  h.pop_back();  // the newline
+  for (const std::string& n : diagnostic_names) h += ",m_" + n;
+  return h + "\n";
+}
+
 
 namespace {
 void put(std::string* s, double v) { fmt::format_to(std::back_inserter(*s), "{:.6g},", v); }
@@ -76,7 +87,9 @@ std::string log_csv_row(const LogRow& r) {
   put(&s, r.clearance_m);
   put(&s, r.phi_rad);
   s += std::to_string(r.mpc_status) + ",";
-  fmt::format_to(std::back_inserter(s), "{:.6g},{}\n", r.sp_yaw_rad, r.plan);
+  fmt::format_to(std::back_inserter(s), "{:.6g},{}", r.sp_yaw_rad, r.plan);
+  for (double d : r.diagnostics) fmt::format_to(std::back_inserter(s), ",{:.6g}", d);
+  s += '\n';
   return s;
 }
 

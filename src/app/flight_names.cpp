@@ -7,11 +7,13 @@
 
 namespace apfsim::app {
 
+const Method Method::kModified{"modified"};
+const Method Method::kConventional{"conventional"};
+const Method Method::kKhatib{"khatib"};
+
 bool parse_method(const std::string& s, Method* out) {
-  if (s == "modified") *out = Method::kModified;
-  else if (s == "conventional") *out = Method::kConventional;
-  else if (s == "khatib") *out = Method::kKhatib;
-  else return false;
+  if (planning::find_method(s) == nullptr) return false;
+  *out = Method(s);
   return true;
 }
 
@@ -53,13 +55,6 @@ const char* run_status_name(RunStatus s) {
   return "?";
 }
 
-std::string method_name(Method m) {
-  switch (m) {
-    case Method::kModified: return "modified";
-    case Method::kConventional: return "conventional";
-    case Method::kKhatib: return "khatib";
-  }
-  return "?";
-}
+std::string method_name(const Method& m) { return m.name(); }
 
 }  // namespace apfsim::app

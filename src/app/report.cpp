@@ -331,7 +331,7 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
                          error)) {
     return false;
   }
-  std::string csv = log_csv_header();
+  std::string csv = log_csv_header(r.diagnostic_names);
   const size_t stride = static_cast<size_t>(std::max(1, log_stride));
   csv.reserve(r.log.size() / stride * 330 + 330 + csv.size());
   for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);

@@ -8,6 +8,8 @@ add_library(apfsim_planning STATIC
   apf/apf_forces.cpp
   apf/supervisor.cpp
   replan/replanner.cpp
+  method/apf_method.cpp
+  method/registry.cpp
 )
 target_link_libraries(apfsim_planning PUBLIC apfsim_core)
 target_compile_options(apfsim_planning PRIVATE ${APFSIM_WARNINGS})

@@ -6,6 +6,7 @@
 #include "app/reproduce.hpp"
 #include "app/summary_json.hpp"
 
+#include <array>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,7 +29,7 @@ app::RunSummary random_summary(std::mt19937_64& g) {
   auto num = [&] { return ten_digits(u(g) * std::pow(10.0, 4.0 * u(g))); };
   app::RunSummary s;
   s.scenario = "s" + std::to_string(i(g)) + " \"quoted\", with\ttab";
-  s.method = static_cast<app::Method>(std::abs(i(g)) % 3);
+  s.method = std::array<app::Method, 3>{app::Method::kModified, app::Method::kConventional, app::Method::kKhatib}[std::abs(i(g)) % 3];
   s.seed = static_cast<std::uint64_t>(g() >> 11);  // up to 2^53
   s.status = static_cast<app::RunStatus>(std::abs(i(g)) % 5);
   s.message = i(g) % 2 ? "" : "line one\nline two";

@@ -33,13 +33,8 @@ Vec3 saturate_velocity(const Vec3& v_W_mps, const Vec3& v_max_mps, VelocitySatur
   return scale * v_W_mps;
 }
 
-Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* trajectory, std::vector<double> offsets_s) {
+Status validate_supervisor_config(const SupervisorConfig& c) {
   auto bad = [](const std::string& m) { return Status::Error(Status::Code::kInvalidInput, "apf supervisor: " + m); };
-  if (trajectory == nullptr) return bad("no trajectory");
-  if (offsets_s.empty()) return bad("no reference offsets");
-  for (double t : offsets_s) {
-    if (!std::isfinite(t) || t < 0.0) return bad("reference offsets must be finite and >= 0");
-  }
   if (!std::isfinite(c.velocity_gain) || c.velocity_gain < 0.0) return bad("velocity_gain must be finite and >= 0");
   if (!c.v_max_mps.allFinite() || (c.v_max_mps.array() <= 0.0).any()) return bad("v_max must be positive");
   if (!std::isfinite(c.f_threshold) || c.f_threshold <= 0.0) return bad("f_threshold must be > 0");
@@ -48,7 +43,19 @@ Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* tra
   }
   if (!std::isfinite(c.min_altitude_m) || c.min_altitude_m < 0.0) return bad("min_altitude must be >= 0");
   if (!std::isfinite(c.k_att_per_s) || !std::isfinite(c.att_max_mps)) return bad("attraction gains must be finite");
+  return Status::Ok();
+}
+
+Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* trajectory, std::vector<double> offsets_s) {
+  auto bad = [](const std::string& m) { return Status::Error(Status::Code::kInvalidInput, "apf supervisor: " + m); };
+  if (trajectory == nullptr) return bad("no trajectory");
+  if (offsets_s.empty()) return bad("no reference offsets");
+  for (double t : offsets_s) {
+    if (!std::isfinite(t) || t < 0.0) return bad("reference offsets must be finite and >= 0");
+  }
+  if (Status st = validate_supervisor_config(c); !st.ok()) return st;
   config_ = c;
+  switch_.configure(c);
   trajectory_ = trajectory;
   first_ = trajectory;
   offsets_s_ = std::move(offsets_s);
@@ -59,12 +66,17 @@ Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* tra
 
 void ApfSupervisor::reset() {
   last_ = SupervisorTick{};
-  was_active_ = false;
+  switch_.reset();
   trajectory_ = first_;
   t0_s_ = 0.0;
 }
 
-Vec3 ApfSupervisor::floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const {
+void ApfSwitch::configure(const SupervisorConfig& c) {
+  config_ = c;
+  reset();
+}
+
+Vec3 ApfSwitch::floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const {
   Vec3 v = v_W_mps;
   if (config_.ground && config_.min_altitude_m > 0.0 && v.z() < 0.0) {
     // Descend at most room / 1 s: reach the floor no sooner than in 1 s,
@@ -77,7 +89,7 @@ Vec3 ApfSupervisor::floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_
   return v;
 }
 
-Vec3 ApfSupervisor::floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const {
+Vec3 ApfSwitch::floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const {
   Vec3 o = offset_W_m;
   if (config_.ground && config_.min_altitude_m > 0.0 && o.z() < 0.0) {
     for (const Vec3& p : undisplaced) {
@@ -90,13 +102,13 @@ Vec3 ApfSupervisor::floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>
   return o;
 }
 
-void ApfSupervisor::replan(const SupervisorInput& in, SupervisorTick* k) {
+void ApfSupervisor::replan(double t_s, const Vec3& q_W_m, const Vec3& v_W_mps, SupervisorTick* k) {
   k->replanned = false;
   if (replanner_ == nullptr) return;
-  replanner_->observe(in.q_W_m);
+  replanner_->observe(q_W_m);
   if (!k->switched_off) return;
-  const Vec3 x_planned = trajectory_->sample(in.t_s - t0_s_).p_W_m;  // x(t_k + t_o)
-  if (const Plan* p = replanner_->on_apf_off(in.t_s, in.q_W_m, in.v_W_mps, x_planned)) {
+  const Vec3 x_planned = trajectory_->sample(t_s - t0_s_).p_W_m;  // x(t_k + t_o)
+  if (const Plan* p = replanner_->on_apf_off(t_s, q_W_m, v_W_mps, x_planned)) {
     trajectory_ = &p->trajectory;
     t0_s_ = p->t_start_s;
     k->replanned = true;
@@ -104,19 +116,61 @@ void ApfSupervisor::replan(const SupervisorInput& in, SupervisorTick* k) {
   }
 }
 
-const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector<Vec3>* reference) {
-  SupervisorTick& k = last_;
-  const double t = in.t_s;
-  const Vec3& f_t = in.forces.f_t;
-
+MotionCommand ApfSwitch::decide(const ApfForces& forces, const Vec3& q_W_m, const Vec3& p_virtual_W_m,
+                                const Vec3& goal_W_m, const Trajectory& plan, double plan_time_s,
+                                const std::vector<double>& offsets_s) {
+  const Vec3& f_t = forces.f_t;
   bool active = false;
   if (config_.attraction) {
     active = true;  // the classic APF: the field alone flies the vehicle
   } else {
-    active = apf_active(in.forces, was_active_ ? config_.f_threshold_off : config_.f_threshold);
+    active = apf_active(forces, was_active_ ? config_.f_threshold_off : config_.f_threshold);
   }
-  k.switched_on = active && !was_active_;
-  k.switched_off = !active && was_active_;
+  was_active_ = active;
+  MotionCommand cmd;
+  if (!active) return cmd;
+  const double gain = config_.velocity_gain;
+  auto velocity = [&](const Vec3& v) {
+    cmd.kind = MotionCommand::Kind::kVelocity;
+    cmd.value = floor_velocity(saturate_velocity(v, config_.v_max_mps, config_.saturation), p_virtual_W_m);
+    return cmd;
+  };
+  if (config_.attraction) {
+    const Vec3 f_att = attractive_force(q_W_m, goal_W_m, config_.k_att_per_s, config_.att_max_mps);
+    return velocity(f_att + gain * f_t);
+  }
+  switch (config_.command) {
+    case ApfCommand::kVelocity: return velocity(gain * f_t);
+    case ApfCommand::kVelocityCorrection: return velocity(plan.sample(plan_time_s).v_W_mps + gain * f_t);
+    case ApfCommand::kGoalPoint:
+      base_.assign(offsets_s.size(), q_W_m);
+      cmd.kind = MotionCommand::Kind::kGoalPoint;
+      cmd.value = q_W_m + floor_offset(gain * f_t, base_);
+      return cmd;
+    case ApfCommand::kCorrection:
+      base_.resize(offsets_s.size());
+      for (size_t i = 0; i < offsets_s.size(); ++i) base_[i] = plan.sample(plan_time_s + offsets_s[i]).p_W_m;
+      cmd.kind = MotionCommand::Kind::kOffset;
+      cmd.value = floor_offset(gain * f_t, base_);
+      return cmd;
+  }
+  return cmd;
+}
+
+const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector<Vec3>* reference) {
+  const MotionCommand cmd = switch_.decide(in.forces, in.q_W_m, in.p_virtual_W_m, in.goal_W_m, *trajectory_,
+                                           in.t_s - t0_s_, offsets_s_);
+  return execute(in.t_s, cmd, in.q_W_m, in.v_W_mps, in.p_virtual_W_m, reference);
+}
+
+const SupervisorTick& ApfSupervisor::execute(double t, const MotionCommand& cmd, const Vec3& q_W_m,
+                                             const Vec3& v_W_mps, const Vec3& p_virtual_W_m,
+                                             std::vector<Vec3>* reference) {
+  SupervisorTick& k = last_;
+  const bool was_active = k.active;
+  const bool active = cmd.kind != MotionCommand::Kind::kFollow;  // a non-finite command flies on: the MPC reports it
+  k.switched_on = active && !was_active;
+  k.switched_off = !active && was_active;
   if (k.switched_on) {
     k.t_k_s = t;
     k.t_o_s = 0.0;
@@ -126,59 +180,37 @@ const SupervisorTick& ApfSupervisor::tick(const SupervisorInput& in, std::vector
     k.t_o_s = t - k.t_k_s;  // the APF flew from t_k to t_k + t_o = t
   }
   k.active = active;
-  replan(in, &k);
+  replan(t, q_W_m, v_W_mps, &k);
   const double tt = t - t0_s_;  // the trajectory clock
   k.trajectory_time_s = tt;  // the clock runs: on deactivation, x(t_k + t_o) = x(t)
   k.v_cmd_W_mps.setZero();
   k.offset_W_m.setZero();
   k.goal_point_W_m.setZero();
-  was_active_ = active;
 
-  reference->resize(offsets_s_.size());
-  auto fill_planned = [&](std::vector<Vec3>* out) {
-    for (size_t i = 0; i < offsets_s_.size(); ++i) (*out)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m;
+  const size_t n = offsets_s_.size();
+  reference->resize(n);
+  auto fill_planned = [&](const Vec3& offset) {
+    for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m + offset;
   };
-  auto fill_velocity = [&](const Vec3& v) {
-    for (size_t i = 0; i < offsets_s_.size(); ++i) (*reference)[i] = in.p_virtual_W_m + v * offsets_s_[i];
-  };
-  const double gain = config_.velocity_gain;
-
   if (!active) {
-    fill_planned(reference);
+    for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m;
     return k;
   }
-  if (config_.attraction) {
-    const Vec3 f_att = attractive_force(in.q_W_m, in.goal_W_m, config_.k_att_per_s, config_.att_max_mps);
-    k.v_cmd_W_mps = floor_velocity(saturate_velocity(f_att + gain * f_t, config_.v_max_mps, config_.saturation),
-                                   in.p_virtual_W_m);
-    fill_velocity(k.v_cmd_W_mps);
-    return k;
-  }
-  switch (config_.command) {
-    case ApfCommand::kVelocity:
-      k.v_cmd_W_mps =
-          floor_velocity(saturate_velocity(gain * f_t, config_.v_max_mps, config_.saturation), in.p_virtual_W_m);
-      fill_velocity(k.v_cmd_W_mps);
+  switch (cmd.kind) {
+    case MotionCommand::Kind::kVelocity:
+      k.v_cmd_W_mps = cmd.value;
+      for (size_t i = 0; i < n; ++i) (*reference)[i] = p_virtual_W_m + cmd.value * offsets_s_[i];
       break;
-    case ApfCommand::kVelocityCorrection: {
-      const Vec3 v_plan = trajectory_->sample(tt).v_W_mps;
-      k.v_cmd_W_mps = floor_velocity(saturate_velocity(v_plan + gain * f_t, config_.v_max_mps, config_.saturation),
-                                     in.p_virtual_W_m);
-      fill_velocity(k.v_cmd_W_mps);
+    case MotionCommand::Kind::kGoalPoint:
+      k.goal_point_W_m = cmd.value;
+      k.offset_W_m = cmd.value - q_W_m;
+      std::fill(reference->begin(), reference->end(), cmd.value);
       break;
-    }
-    case ApfCommand::kGoalPoint: {
-      std::fill(base_.begin(), base_.end(), in.q_W_m);
-      k.offset_W_m = floor_offset(gain * f_t, base_);
-      k.goal_point_W_m = in.q_W_m + k.offset_W_m;
-      std::fill(reference->begin(), reference->end(), k.goal_point_W_m);
+    case MotionCommand::Kind::kOffset:
+      k.offset_W_m = cmd.value;
+      fill_planned(cmd.value);
       break;
-    }
-    case ApfCommand::kCorrection:
-      fill_planned(&base_);
-      k.offset_W_m = floor_offset(gain * f_t, base_);
-      for (size_t i = 0; i < offsets_s_.size(); ++i) (*reference)[i] = base_[i] + k.offset_W_m;
-      break;
+    case MotionCommand::Kind::kFollow: break;
   }
   return k;
 }

@@ -93,6 +93,44 @@ struct SupervisorConfig {
   double att_max_mps = 2.0;      // apf.att_max
 };
 
+// What drives the MPC's reference in one tick: the plan, or a command of one
+// of the kinds the APF readings produce (any avoidance method may return one,
+// planning/method/avoidance_method.hpp).
+struct MotionCommand {
+  enum class Kind {
+    kFollow,     // the plan in force: r_i = x(t + tau_i)
+    kVelocity,   // value in m/s: r_i = p_v + value tau_i
+    kGoalPoint,  // value in m: r_i = value for every i (the MPC flies there under its limits)
+    kOffset,     // value in m: r_i = x(t + tau_i) + value (the plan displaced)
+  };
+  Kind kind = Kind::kFollow;
+  Vec3 value = Vec3::Zero();
+};
+
+// kInvalidInput when a config cannot be flown (gains, limits, thresholds).
+Status validate_supervisor_config(const SupervisorConfig& config);
+
+// The paper's switch and the readings of F_t (the header's first half): this
+// tick's forces in, a MotionCommand out. Keeps the hysteresis state; the
+// built-in methods and ApfSupervisor::tick use it.
+class ApfSwitch {
+ public:
+  void configure(const SupervisorConfig& config);  // validated by the caller
+  void reset() { was_active_ = false; }
+  // plan at plan_time_s: v_plan (velocity_correction) and the undisplaced
+  // samples at plan_time_s + offsets_s (the floor of the position readings).
+  MotionCommand decide(const ApfForces& forces, const Vec3& q_W_m, const Vec3& p_virtual_W_m, const Vec3& goal_W_m,
+                       const Trajectory& plan, double plan_time_s, const std::vector<double>& offsets_s);
+
+ private:
+  Vec3 floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const;
+  Vec3 floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const;
+
+  SupervisorConfig config_;
+  std::vector<Vec3> base_;  // work: undisplaced reference samples
+  bool was_active_ = false;
+};
+
 // What the supervisor decided in one tick (logged by the run loop).
 struct SupervisorTick {
   bool active = false;          // the APF flies this tick
@@ -103,8 +141,8 @@ struct SupervisorTick {
   int plan = 0;                 // the plan in force: 0 the first, k the k-th re-plan
   double t_k_s = -1;            // start of the current (or last) activation; -1: none yet
   double t_o_s = 0;             // its length so far (or its total once it ended)
-  Vec3 v_cmd_W_mps = Vec3::Zero();    // velocity readings and khatib: the command
-  Vec3 offset_W_m = Vec3::Zero();     // position readings: gain F_t after the floor
+  Vec3 v_cmd_W_mps = Vec3::Zero();    // velocity commands: the velocity
+  Vec3 offset_W_m = Vec3::Zero();     // position commands: the displacement (goal point: from q)
   Vec3 goal_point_W_m = Vec3::Zero(); // goal_point: q + offset
 };
 
@@ -117,6 +155,8 @@ struct SupervisorInput {
   Vec3 goal_W_m = Vec3::Zero();         // the mission goal (attraction)
 };
 
+// The executor: the trajectory clock, the re-plans, and the MPC reference
+// built from a MotionCommand; tick() also decides, with its own ApfSwitch.
 class ApfSupervisor {
  public:
   // offsets_s: the MPC reference sample times from now (tau_i). The
@@ -130,8 +170,13 @@ class ApfSupervisor {
   const Trajectory& trajectory() const { return *trajectory_; }
   double trajectory_start_s() const { return t0_s_; }
 
-  // One control tick: decides and fills *reference (offsets().size() samples).
+  // One control tick of the paper's method: decides (ApfSwitch) and fills
+  // *reference (offsets().size() samples).
   const SupervisorTick& tick(const SupervisorInput& in, std::vector<Vec3>* reference);
+  // One control tick with a command decided elsewhere (any avoidance
+  // method): the APF is active while the command is not kFollow.
+  const SupervisorTick& execute(double t_s, const MotionCommand& command, const Vec3& q_W_m, const Vec3& v_W_mps,
+                                const Vec3& p_virtual_W_m, std::vector<Vec3>* reference);
 
   const SupervisorTick& last() const { return last_; }
   const SupervisorConfig& config() const { return config_; }
@@ -139,11 +184,10 @@ class ApfSupervisor {
 
  private:
   // At a switch-off, asks the replanner (if any) and adopts its new plan.
-  void replan(const SupervisorInput& in, SupervisorTick* k);
-  Vec3 floor_velocity(const Vec3& v_W_mps, const Vec3& p_virtual_W_m) const;
-  Vec3 floor_offset(const Vec3& offset_W_m, const std::vector<Vec3>& undisplaced) const;
+  void replan(double t_s, const Vec3& q_W_m, const Vec3& v_W_mps, SupervisorTick* k);
 
   SupervisorConfig config_;
+  ApfSwitch switch_;
   const Trajectory* trajectory_ = nullptr;
   const Trajectory* first_ = nullptr;
   Replanner* replanner_ = nullptr;
@@ -151,7 +195,6 @@ class ApfSupervisor {
   std::vector<double> offsets_s_;
   std::vector<Vec3> base_;  // work: undisplaced reference samples
   SupervisorTick last_;
-  bool was_active_ = false;
 };
 
 // Heading phi of the trajectory used by the rotational field (Eq. 7): the
