@@ -130,7 +130,7 @@ bool parse_method_list(const std::string& text, std::vector<Method>* out, std::s
   for (const std::string& m : split(text, ',')) {
     Method x;
     if (!parse_method(m, &x)) {
-      *error = "--methods " + text + ": unknown method '" + m + "' (expected modified, conventional or khatib)";
+      *error = "--methods " + text + ": unknown method '" + m + "' (expected " + method_names_or() + ")";
       return false;
     }
     if (!seen.insert(m).second) {

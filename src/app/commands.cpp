@@ -43,6 +43,7 @@ int run_apfsim(const std::vector<std::string>& args, const std::string& version)
   add_batch_verb(cli);
   add_reproduce_verb(cli);
   add_schema_verb(cli);
+  add_methods_verb(cli);
   add_merge_verb(cli);
   cli.before_command(install_signal_handlers);
   return cli.run(args);

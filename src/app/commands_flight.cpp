@@ -194,10 +194,10 @@ void add_run_verb(CommandLine& cli) {
       "run", "SCENARIO [--method M] [--out DIR] [--set KEY=VALUE]...",
       "fly the scenario in the loop and write summary.json, log.csv, scenario.resolved.yaml and images");
   add_scenario_argument(v, &a->scenario);
-  v.option({"method", "M", "modified", "modified | conventional | khatib"}, DefaultIs::kParsed,
+  v.option({"method", "M", "modified", method_names_bar() + " (apfsim methods)"}, DefaultIs::kParsed,
            [&v, a](const std::string& text) {
              if (!parse_method(text, &a->method)) {
-               throw v.error("--method " + text + ": expected modified, conventional or khatib");
+               throw v.error("--method " + text + ": expected " + method_names_or());
              }
            });
   v.option({"out", "DIR", "runs/<name>-<method>", "output directory"}, DefaultIs::kDescribed,

@@ -9,6 +9,7 @@
 #include "scenario/schema.hpp"
 #include "sim/lidar/pcd_writer.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -145,6 +146,18 @@ void add_schema_verb(CommandLine& cli) {
       "rotors.yaml keys");
   v.on_run([] {
     std::cout << scenario::schema_reference_markdown();
+    return 0;
+  });
+}
+
+void add_methods_verb(CommandLine& cli) {
+  Verb& v = cli.add_verb("methods", "", "list the avoidance methods --method and --methods take, with what each does");
+  v.on_run([] {
+    size_t w = 0;
+    for (const planning::MethodInfo& m : planning::registered_methods()) w = std::max(w, m.name.size());
+    for (const planning::MethodInfo& m : planning::registered_methods()) {
+      fmt::print("{:<{}}  {}\n", m.name, w, m.description);
+    }
     return 0;
   });
 }

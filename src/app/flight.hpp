@@ -38,6 +38,10 @@ const char* run_status_name(RunStatus s);
 // True (and *out set) when s names a registered method.
 bool parse_method(const std::string& s, Method* out);
 std::string method_name(const Method& m);
+// The registered names joined: "modified, conventional or khatib" (messages)
+// and "modified | conventional | khatib" (help).
+std::string method_names_or();
+std::string method_names_bar();
 
 // One 100 Hz log row. Units are in the CSV header (log_csv_header()).
 struct LogRow {

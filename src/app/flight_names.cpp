@@ -57,4 +57,20 @@ const char* run_status_name(RunStatus s) {
 
 std::string method_name(const Method& m) { return m.name(); }
 
+std::string method_names_or() {
+  const std::vector<planning::MethodInfo> all = planning::registered_methods();
+  std::string out;
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
+    out += all[i].name;
+  }
+  return out;
+}
+
+std::string method_names_bar() {
+  std::string out;
+  for (const planning::MethodInfo& m : planning::registered_methods()) out += (out.empty() ? "" : " | ") + m.name;
+  return out;
+}
+
 }  // namespace apfsim::app

@@ -473,3 +473,17 @@ TEST(Cli, GivenCli11OnlySyntaxThenWhatTheOldParserSaid) {
   expect_bad_argument("schema ++", "apfsim schema: unexpected argument '++' (usage: apfsim schema )");
   EXPECT_FALSE(fs::exists(out));
 }
+
+TEST(Cli, MethodsListsEveryBuiltInWithItsDescription) {
+  const auto r = test::run_cli("methods");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* m : {"modified ", "conventional ", "khatib "}) EXPECT_NE(r.out.find(m), std::string::npos) << m;
+  EXPECT_NE(r.out.find("translational + rotational repulsion"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
+}
+
+TEST(Cli, GivenAnUnknownMethodThenOneLineNamingTheRegisteredOnes) {
+  const auto r = test::run_cli("run " + test::source_path("scenarios/s1_wall.yaml") + " --method vfh --no-render");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--method vfh: expected modified, conventional or khatib"), std::string::npos) << r.err;
+}

@@ -5,6 +5,7 @@ add_executable(planning_tests
   test_apf_forces.cpp
   test_supervisor.cpp
   test_replanner.cpp
+  test_method.cpp
 )
 target_link_libraries(planning_tests PRIVATE apfsim_planning GTest::gtest_main)
 target_compile_options(planning_tests PRIVATE ${APFSIM_WARNINGS})
