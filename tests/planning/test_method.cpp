@@ -5,6 +5,7 @@
 #include "planning/method/apf_method.hpp"
 #include "planning/method/avoidance_method.hpp"
 #include "planning/toppra/toppra.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -63,11 +64,7 @@ TEST(ApfMethod, ConventionalAndKhatibDropTheRotationalGain) {
 // reference ApfSupervisor::tick gives with the forces computed by hand, in
 // every command reading.
 TEST(ApfMethod, SeededSweepMatchesTheSupervisorItWasSplitFrom) {
-  Trajectory traj;
-  AxisLimits lim;
-  lim.v_max_mps = Vec3::Constant(2.0);
-  lim.a_max_mps2 = Vec3::Constant(1.0);
-  ASSERT_TRUE(plan_time_optimal({Vec3(0, 0, 2), Vec3(30, 0, 2)}, lim, ToppraOptions{}, &traj).ok());
+  const Trajectory traj = test::straight_line_30m();
   const std::vector<double> offsets{0.01, 0.21, 0.41, 1.01};
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -115,11 +112,7 @@ TEST(ApfMethod, SeededSweepMatchesTheSupervisorItWasSplitFrom) {
 }
 
 TEST(ApfSupervisorExecute, GivenAnyMethodsCommandThenTheReferenceFollowsItsKind) {
-  Trajectory traj;
-  AxisLimits lim;
-  lim.v_max_mps = Vec3::Constant(2.0);
-  lim.a_max_mps2 = Vec3::Constant(1.0);
-  ASSERT_TRUE(plan_time_optimal({Vec3(0, 0, 2), Vec3(30, 0, 2)}, lim, ToppraOptions{}, &traj).ok());
+  const Trajectory traj = test::straight_line_30m();
   SupervisorConfig c;
   ApfSupervisor s;
   const std::vector<double> tau{0.0, 0.5};

@@ -6,6 +6,7 @@
 #include "planning/path/cubic_spline_path.hpp"
 #include "planning/replan/replanner.hpp"
 #include "planning/toppra/toppra.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,12 +22,7 @@ void expect_vec(const Vec3& got, const Vec3& want, double tol) {
   EXPECT_NEAR(got.z(), want.z(), tol);
 }
 
-AxisLimits limits(double v, double a) {
-  AxisLimits l;
-  l.v_max_mps = Vec3::Constant(v);
-  l.a_max_mps2 = Vec3::Constant(a);
-  return l;
-}
+AxisLimits limits(double v, double a) { return test::box_limits(v, a); }
 
 // ---------------------------------------------------------------- spline
 

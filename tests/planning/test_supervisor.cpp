@@ -4,6 +4,7 @@
 // the hysteresis band and the khatib attraction.
 #include "planning/apf/supervisor.hpp"
 #include "planning/toppra/toppra.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -16,14 +17,7 @@ constexpr double kExact = 1e-12;   // arithmetic of a few doubles
 constexpr double kPlanTol = 1e-9;  // samples of the same trajectory
 
 // A straight 30 m line at 2 m altitude, v_max 2 m/s, a_max 1 m/s^2 (17 s).
-Trajectory line() {
-  Trajectory t;
-  AxisLimits lim;
-  lim.v_max_mps = Vec3::Constant(2.0);
-  lim.a_max_mps2 = Vec3::Constant(1.0);
-  EXPECT_TRUE(plan_time_optimal({Vec3(0, 0, 2), Vec3(30, 0, 2)}, lim, ToppraOptions{}, &t).ok());
-  return t;
-}
+Trajectory line() { return test::straight_line_30m(); }
 
 const std::vector<double> kOffsets{0.01, 0.21, 0.41, 1.01};
 

@@ -1,5 +1,6 @@
 // Closed-form and API tests of TOPP-RA and Trajectory.
 #include "planning/toppra/toppra.hpp"
+#include "fixtures.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,12 +10,7 @@
 namespace apfsim::planning {
 namespace {
 
-AxisLimits limits(double v, double a) {
-  AxisLimits l;
-  l.v_max_mps = Vec3::Constant(v);
-  l.a_max_mps2 = Vec3::Constant(a);
-  return l;
-}
+AxisLimits limits(double v, double a) { return test::box_limits(v, a); }
 
 TEST(Toppra, StraightLine30mIs17s) {
   // v = 2, a = 1: 2 s to accelerate over 2 m, 26 m cruise = 13 s, 2 s decel.
