@@ -275,6 +275,8 @@ bool BatchRun::run_job(size_t i) {
   render.height = o_.image_height;
   std::string e;
   bool ok = make_dirs(dir, &e);
+  DirLock lock;  // shards sharing one --out have disjoint run directories; two batches into one do not
+  if (ok) ok = lock.acquire(dir, &e);
   if (ok) {
     std::unique_lock<std::mutex> l(render_mu_, std::defer_lock);
     if (o_.render) l.lock();

@@ -67,6 +67,11 @@ int run_one(const scenario::Scenario& s, Method method, const std::string& dir, 
             int log_stride = 1) {
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
+  DirLock lock;
+  if (!lock.acquire(dir, &err)) {
+    std::cerr << "apfsim: --out " << err << "\n";
+    return 1;
+  }
   RunOptions opts;
   opts.method = method;
   opts.fault = fault;
@@ -131,12 +136,18 @@ int cmd_compare(const Verb& v, const CompareArgs& a) {
   int stride = 1;
   if (!log_stride(v, a.log_rate, s, &stride)) return 2;
   const std::string dir = a.out ? *a.out : "runs/" + s.name + "-compare";
+  std::string err;
+  if (!make_dirs(dir, &err)) return bad_input("apfsim compare: --out " + err);
+  DirLock lock;  // the whole compare directory, for both runs and compare.json
+  if (!lock.acquire(dir, &err)) {
+    std::cerr << "apfsim compare: --out " << err << "\n";
+    return 1;
+  }
   RunSummary js_mod, js_conv;
   if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod, {}, stride); rc != 0) return rc;
   if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv, {}, stride); rc != 0) {
     return rc;
   }
-  std::string err;
   if (!write_file_atomic(dir + "/compare.json", dump_json(compare_to_json(s.name, js_mod, js_conv)), &err)) {
     std::cerr << "apfsim compare: " << err << "\n";
     return 1;

@@ -1,6 +1,12 @@
 #include "app/files.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -38,6 +44,33 @@ bool make_dirs(const std::string& path, std::string* error) {
     return false;
   }
   return true;
+}
+
+bool DirLock::acquire(const std::string& dir, std::string* error) {
+  release();
+  const std::string path = dir + "/.apfsim.lock";
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    *error = dir + ": cannot create the lock file .apfsim.lock: " + std::strerror(errno);
+    return false;
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd);
+    *error = e == EWOULDBLOCK ? dir + ": another apfsim process is writing into this directory"
+                              : dir + ": cannot lock the directory: " + std::strerror(e);
+    return false;
+  }
+  fd_ = fd;
+  path_ = path;
+  return true;
+}
+
+void DirLock::release() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still holding the lock: no other process can be holding it
+  ::close(fd_);
+  fd_ = -1;
 }
 
 }  // namespace apfsim::app

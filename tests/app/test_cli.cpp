@@ -1,4 +1,5 @@
 // The apfsim executable: exit codes, outputs and their formats.
+#include "app/files.hpp"
 #include "render/image.hpp"
 #include "cli_util.hpp"
 #include "test_util.hpp"
@@ -486,4 +487,31 @@ TEST(Cli, GivenAnUnknownMethodThenOneLineNamingTheRegisteredOnes) {
   const auto r = test::run_cli("run " + test::source_path("scenarios/s1_wall.yaml") + " --method vfh --no-render");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--method vfh: expected modified, conventional or khatib"), std::string::npos) << r.err;
+}
+
+// Two runs into one --out: the second fails at once (exit 1, one line naming
+// the directory) while the first holds the directory's lock, and writes nothing.
+TEST(Cli, GivenAnOutputDirectoryInUseThenASecondRunFailsAtOnce) {
+  const std::string dir = test::fresh_dir("locked_run");
+  fs::create_directories(dir);
+  std::string err;
+  {
+    app::DirLock held;
+    ASSERT_TRUE(held.acquire(dir, &err)) << err;
+    const auto r = test::run_cli("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +
+                                 " --no-render --set time_limit=1");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.err, "apfsim: --out " + dir + ": another apfsim process is writing into this directory\n");
+    EXPECT_FALSE(fs::exists(dir + "/summary.json"));
+    const auto c = test::run_cli("compare " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +
+                                 " --no-render");
+    EXPECT_EQ(c.code, 1);
+    EXPECT_NE(c.err.find("another apfsim process is writing into this directory"), std::string::npos) << c.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/.apfsim.lock"));  // released and removed
+  const auto r = test::run_cli("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +
+                               " --no-render --set time_limit=1");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir + "/summary.json"));
+  EXPECT_FALSE(fs::exists(dir + "/.apfsim.lock"));
 }
