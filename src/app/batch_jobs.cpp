@@ -154,7 +154,7 @@ std::vector<BatchJob> batch_jobs(const std::vector<std::string>& scenario_paths,
   std::vector<BatchJob> jobs;
   for (const std::uint64_t seed : seeds) {
     for (size_t i = 0; i < scenario_paths.size(); ++i) {
-      for (const Method m : methods) {
+      for (const Method& m : methods) {
         BatchJob j;
         j.scenario_path = scenario_paths[i];
         j.scenario_name = scenario_names[i];

@@ -237,11 +237,11 @@ bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& ro
   std::vector<std::string> scenarios;
   std::vector<Method> methods;
   scenarios_and_methods(rows, &scenarios, &methods);
-  for (Method m : methods) spec.series.push_back(method_name(m));
+  for (const Method& m : methods) spec.series.push_back(method_name(m));
   for (const auto& s : scenarios) {
     render::BarGroup g;
     g.label = s;
-    for (Method m : methods) {
+    for (const Method& m : methods) {
       std::vector<const BatchRow*> cell;
       for (const auto& r : rows) {
         if (r.summary.scenario == s && r.summary.method == m) cell.push_back(&r);

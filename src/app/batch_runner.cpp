@@ -44,7 +44,7 @@ class Progress {
  public:
   Progress(size_t total, const std::vector<Method>& methods, bool quiet)
       : total_(total), quiet_(quiet), tty_(isatty(fileno(stderr)) != 0), start_(clock::now()), last_(start_) {
-    for (Method m : methods) names_.push_back(method_name(m));
+    for (const Method& m : methods) names_.push_back(method_name(m));
     ok_.assign(names_.size(), 0);
     done_m_.assign(names_.size(), 0);
   }
@@ -161,7 +161,7 @@ class BatchRun {
     std::lock_guard<std::mutex> l(load_mu_);
     return scenario::load_scenario(path, ov, s);
   }
-  size_t method_index(Method m) const {
+  size_t method_index(const Method& m) const {
     return static_cast<size_t>(std::find(o_.methods.begin(), o_.methods.end(), m) - o_.methods.begin());
   }
   bool interrupted() const { return o_.interrupt && o_.interrupt->load(); }

@@ -62,7 +62,7 @@ void print_summary_line(const RunSummary& r, const std::string& dir) {
 
 // Runs one flight into dir; returns the exit code. `summary` receives the
 // run's summary.
-int run_one(const scenario::Scenario& s, Method method, const std::string& dir, bool save_clouds,
+int run_one(const scenario::Scenario& s, const Method& method, const std::string& dir, bool save_clouds,
             const RenderOptions& render, RunSummary* summary, const FaultInjection& fault = {},
             int log_stride = 1) {
   std::string err;

@@ -24,14 +24,14 @@ Status plan_scenario(const scenario::Scenario& s, planning::Trajectory* out) {
 
 namespace {
 
-// The scenario's supervisor section, with the members other sections decide.
-planning::SupervisorConfig supervisor_config(const scenario::Scenario& s, Method m) {
+// The scenario's supervisor section, with the members other sections decide
+// (the attraction is the khatib method's own: planning/method/apf_method.cpp).
+planning::SupervisorConfig supervisor_config(const scenario::Scenario& s) {
   planning::SupervisorConfig c = s.apf.supervisor;
   c.v_max_mps = s.uav.limits.v_max_mps;
   c.f_threshold = s.apf.forces.f_threshold;
   c.f_threshold_off = s.apf.f_threshold_off_value();
   c.ground = s.ground;
-  c.attraction = m == Method::kKhatib;
   return c;
 }
 
@@ -172,8 +172,8 @@ Status FlightLoop::configure_controllers() {
     return Status::Error(st.code, s_.path + ": apf: " + st.message);
   }
   out_->diagnostic_names = method_->diagnostic_names();
-  heading_.emplace(out_->trajectory, s_.route_W_m());
-  if (Status st = supervisor_.configure(supervisor_config(s_, options_.method), &out_->trajectory,
+  heading_.emplace(out_->trajectory, route_);
+  if (Status st = supervisor_.configure(supervisor_config(s_), &out_->trajectory,
                                         stack_.reference_offsets_s());
       !st.ok()) {
     return Status::Error(st.code, s_.path + ": apf: " + st.message);
@@ -183,7 +183,7 @@ Status FlightLoop::configure_controllers() {
   rc.distance_m = s_.mission.replan_distance_m;
   rc.waypoint_tolerance_m = s_.mission.goal_tolerance_m;
   rc.limits = s_.uav.limits;
-  if (Status st = replanner_.configure(rc, s_.route_W_m(), out_->trajectory); !st.ok()) {
+  if (Status st = replanner_.configure(rc, route_, out_->trajectory); !st.ok()) {
     return Status::Error(st.code, s_.path + ": mission: " + st.message);
   }
   supervisor_.set_replanner(&replanner_);
@@ -205,11 +205,11 @@ Status FlightLoop::setup() {
   sum_.scenario = s_.name;
   sum_.method = options_.method;
   sum_.seed = s_.seed;
+  route_ = s_.route_W_m();
   if (Status st = plan(); !st.ok()) return st;
   if (Status st = build_world(); !st.ok()) return st;
   if (Status st = configure_controllers(); !st.ok()) return st;
   goal_ = s_.goal_W_m();
-  route_ = s_.route_W_m();
   dt_c_ = 1.0 / s_.sim.control_rate_hz;
   substeps_ = static_cast<int>(std::lround(s_.sim.physics_rate_hz / s_.sim.control_rate_hz));
   scan_every_ = sensing_ ? static_cast<int>(std::lround(s_.sim.control_rate_hz / s_.sensor.rate_hz)) : 0;
@@ -240,11 +240,11 @@ void FlightLoop::perceive(long k, double t, const VehicleState& x) {
 planning::MethodContext FlightLoop::method_context() const {
   planning::MethodContext c;
   c.forces = s_.apf.forces;
-  c.supervisor = supervisor_config(s_, Method::kModified);  // the method decides attraction itself
+  c.supervisor = supervisor_config(s_);
   c.lookahead_s = s_.apf.lookahead_s;
   c.evaluate_at_sensor = s_.apf.evaluate_at == scenario::ForcePoint::kSensor;
   c.limits = s_.uav.limits;
-  c.route_W_m = s_.route_W_m();
+  c.route_W_m = route_;
   c.offsets_s = stack_.reference_offsets_s();
   return c;
 }
@@ -302,8 +302,6 @@ void FlightLoop::adopt_replan(const planning::SupervisorTick& decision) {
   r.requested_speed_mps = p.requested_speed_mps;
   r.start_speed_mps = p.start_speed_mps;
   r.duration_s = p.trajectory.duration_s();
-  r.length_m = p.trajectory.path().arc_length_m();
-  r.next_waypoint = p.route_index.size() > 1 ? p.route_index[1] : 0;
   for (const TrajectoryPoint& q : p.trajectory.sample_uniform(kPlanSampleRate_hz)) r.points_W_m.push_back(q.p_W_m);
   out_->replans.push_back(std::move(r));
   ++sum_.replans;

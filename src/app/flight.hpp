@@ -90,8 +90,7 @@ struct ReplanRecord {
   double t_start_s = 0;          // mission time it was made at
   double requested_speed_mps = 0;  // the vehicle's speed then
   double start_speed_mps = 0;      // the speed the plan starts at (less where the limits demand it)
-  double duration_s = 0, length_m = 0;
-  int next_waypoint = 1;         // the route index of its first waypoint
+  double duration_s = 0;         // its own length in time
   std::vector<Vec3> points_W_m;  // its path at 10 Hz of its own clock (plans.csv)
 };
 

@@ -28,7 +28,6 @@ std::string log_csv_header(const std::vector<std::string>& diagnostic_names) {
   return h + "\n";
 }
 
-
 namespace {
 void put(std::string* s, double v) { fmt::format_to(std::back_inserter(*s), "{:.6g},", v); }
 void put3(std::string* s, const Vec3& v) {

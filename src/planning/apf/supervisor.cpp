@@ -54,12 +54,10 @@ Status ApfSupervisor::configure(const SupervisorConfig& c, const Trajectory* tra
     if (!std::isfinite(t) || t < 0.0) return bad("reference offsets must be finite and >= 0");
   }
   if (Status st = validate_supervisor_config(c); !st.ok()) return st;
-  config_ = c;
   switch_.configure(c);
   trajectory_ = trajectory;
   first_ = trajectory;
   offsets_s_ = std::move(offsets_s);
-  base_.assign(offsets_s_.size(), Vec3::Zero());
   reset();
   return Status::Ok();
 }
@@ -189,14 +187,10 @@ const SupervisorTick& ApfSupervisor::execute(double t, const MotionCommand& cmd,
 
   const size_t n = offsets_s_.size();
   reference->resize(n);
-  auto fill_planned = [&](const Vec3& offset) {
-    for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m + offset;
-  };
-  if (!active) {
-    for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m;
-    return k;
-  }
   switch (cmd.kind) {
+    case MotionCommand::Kind::kFollow:
+      for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m;
+      break;
     case MotionCommand::Kind::kVelocity:
       k.v_cmd_W_mps = cmd.value;
       for (size_t i = 0; i < n; ++i) (*reference)[i] = p_virtual_W_m + cmd.value * offsets_s_[i];
@@ -208,9 +202,8 @@ const SupervisorTick& ApfSupervisor::execute(double t, const MotionCommand& cmd,
       break;
     case MotionCommand::Kind::kOffset:
       k.offset_W_m = cmd.value;
-      fill_planned(cmd.value);
+      for (size_t i = 0; i < n; ++i) (*reference)[i] = trajectory_->sample(tt + offsets_s_[i]).p_W_m + cmd.value;
       break;
-    case MotionCommand::Kind::kFollow: break;
   }
   return k;
 }

@@ -179,21 +179,18 @@ class ApfSupervisor {
                                 const Vec3& p_virtual_W_m, std::vector<Vec3>* reference);
 
   const SupervisorTick& last() const { return last_; }
-  const SupervisorConfig& config() const { return config_; }
   const std::vector<double>& offsets_s() const { return offsets_s_; }
 
  private:
   // At a switch-off, asks the replanner (if any) and adopts its new plan.
   void replan(double t_s, const Vec3& q_W_m, const Vec3& v_W_mps, SupervisorTick* k);
 
-  SupervisorConfig config_;
-  ApfSwitch switch_;
+  ApfSwitch switch_;  // tick()'s decisions (execute() takes them from elsewhere)
   const Trajectory* trajectory_ = nullptr;
   const Trajectory* first_ = nullptr;
   Replanner* replanner_ = nullptr;
   double t0_s_ = 0.0;
   std::vector<double> offsets_s_;
-  std::vector<Vec3> base_;  // work: undisplaced reference samples
   SupervisorTick last_;
 };
 

@@ -46,9 +46,7 @@ Status Replanner::configure(const ReplanConfig& c, std::vector<Vec3> route_W_m, 
 }
 
 void Replanner::mark_reached(int route_index) {
-  const int goal = static_cast<int>(route_.size()) - 1;
-  if (route_index >= next_ && route_index < goal) next_ = route_index + 1;
-  if (route_index == goal && next_ <= goal) next_ = goal + 1;
+  if (route_index >= next_) next_ = route_index + 1;  // and every earlier one (callers pass a route index)
 }
 
 void Replanner::observe(const Vec3& q_W_m) {
