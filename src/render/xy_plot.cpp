@@ -29,8 +29,7 @@ struct XyLayer {
   bool use_mask = false;
   Rgba color;
   double width = 3.0;  // at k = 1
-  bool dashed = false;
-  bool dotted = false;
+  Stroke stroke = Stroke::kSolid;
 };
 
 struct XyScene {
@@ -209,8 +208,7 @@ void draw_data(cairo_t* cr, const Style& st, const PlotFrame& f, const XyScene& 
   draw_swept(cr, f, swept);
   draw_obstacles(cr, st, f, polys, *sc.world);
   for (const XyLayer& l : sc.layers) {
-    stroke_polyline(cr, f, l.pts, l.use_mask ? &l.mask : nullptr, l.color, l.width * st.k,
-                    l.dotted ? Stroke::kDotted : (l.dashed ? Stroke::kDashed : Stroke::kSolid));
+    stroke_polyline(cr, f, l.pts, l.use_mask ? &l.mask : nullptr, l.color, l.width * st.k, l.stroke);
   }
   draw_symbols(cr, st, f, sc);
   cairo_restore(cr);
@@ -333,11 +331,11 @@ XyScene scene_base(const Spec& spec) {
   sc.obstacle_label = spec.obstacle_label;
   sc.swept_label = spec.swept_label;
   if (!spec.planned.empty()) {
-    sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, true});
+    sc.layers.push_back({spec.planned, {}, false, kPlanned, 2.6, Stroke::kDashed});
     sc.legend.push_back({LegendEntry::Kind::kDashed, kPlanned, kPlanned, 2.6, spec.planned_label});
   }
   for (const std::vector<Vec2>& r : spec.replanned) {
-    sc.layers.push_back({r, {}, false, kReplanned, 2.8, false, true});
+    sc.layers.push_back({r, {}, false, kReplanned, 2.8, Stroke::kDotted});
   }
   if (!spec.replanned.empty()) {
     sc.legend.push_back({LegendEntry::Kind::kDotted, kReplanned, kReplanned, 2.8, spec.replanned_label});
@@ -360,10 +358,10 @@ Status render_xy_plot(const XyPlotSpec& spec, const PlotOptions& opt, Image* out
   try {
     XyScene sc = scene_base(spec);
     if (!spec.flown.empty()) {
-      sc.layers.push_back({spec.flown, {}, false, kFlown, 3.6, false});
+      sc.layers.push_back({spec.flown, {}, false, kFlown, 3.6, Stroke::kSolid});
       sc.legend.push_back({LegendEntry::Kind::kLine, kFlown, kFlown, 3.6, spec.flown_label});
       if (any_true(spec.flown_active)) {
-        sc.layers.push_back({spec.flown, spec.flown_active, true, kActive, 3.6, false});
+        sc.layers.push_back({spec.flown, spec.flown_active, true, kActive, 3.6, Stroke::kSolid});
         sc.legend.push_back({LegendEntry::Kind::kLine, kActive, kActive, 3.6, spec.flown_label + ", " + spec.active_label});
       }
     }
@@ -384,9 +382,9 @@ Status render_compare_plot(const ComparePlotSpec& spec, const PlotOptions& opt, 
       const double w = std::isfinite(p.width_px) && p.width_px > 0 ? p.width_px : 3.5;
       if (any_true(p.active)) {
         any_active = true;
-        sc.layers.push_back({p.points, p.active, true, Rgba{c.r, c.g, c.b, 0.28f}, 3.2 * w, false});
+        sc.layers.push_back({p.points, p.active, true, Rgba{c.r, c.g, c.b, 0.28f}, 3.2 * w, Stroke::kSolid});
       }
-      sc.layers.push_back({p.points, {}, false, c, w, p.dashed});
+      sc.layers.push_back({p.points, {}, false, c, w, p.dashed ? Stroke::kDashed : Stroke::kSolid});
       sc.legend.push_back({p.dashed ? LegendEntry::Kind::kDashed : LegendEntry::Kind::kLine, c, c, w,
                            p.label.empty() ? "path " + std::to_string(i + 1) : p.label});
     }
