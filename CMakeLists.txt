@@ -12,6 +12,18 @@ endif()
 option(APFSIM_BUILD_TESTS "Build unit tests and benchmarks" ON)
 option(APFSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(APFSIM_FUZZ "Build the libFuzzer target fuzz_scenario (clang only; run tools/fuzz.sh)" OFF)
+# The Python module (src/python -> build/python/apfsim). Not in sanitizer or
+# fuzz builds: an instrumented extension needs the sanitizer runtime
+# preloaded into the interpreter.
+option(APFSIM_PYTHON "Build the Python module (build/python/apfsim)" ON)
+set(APFSIM_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built for and tested with")
+if(APFSIM_SANITIZE OR APFSIM_FUZZ)
+  set(APFSIM_PYTHON OFF)
+endif()
+if(APFSIM_PYTHON)
+  # The static libraries go into the module's shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(APFSIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
 if(APFSIM_SANITIZE)
@@ -22,7 +34,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Layers, arrows pointing one way:
-#   core <- planning, control, perception, sim, render <- scenario <- app
+#   core <- planning, control, perception, sim, render <- scenario <- app <- python
 add_subdirectory(src/core)
 add_subdirectory(src/planning)
 add_subdirectory(src/control)
@@ -31,6 +43,9 @@ add_subdirectory(src/sim)
 add_subdirectory(src/render)
 add_subdirectory(src/scenario)
 add_subdirectory(src/app)
+if(APFSIM_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(APFSIM_FUZZ)
   add_subdirectory(tests/fuzz)

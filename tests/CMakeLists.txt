@@ -9,6 +9,11 @@ foreach(layer core planning control lidar perception sim render scenario app)
   endif()
 endforeach()
 
+# The Python module's suite (tests/python, pytest) and its examples.
+if(APFSIM_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # The README's Slurm job array on a private single-node Slurm
 # (tools/slurm_test.sh); skipped where slurm-wlm or munge is not installed,
 # and left out of the sanitizer build (tools/test.sh --sanitize), whose

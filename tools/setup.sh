@@ -22,6 +22,9 @@ PACKAGES=(
   libfmt-dev               # app: numbers, messages and output lines
   clang libclang-rt-14-dev # tools/fuzz.sh: libFuzzer
   slurm-wlm munge          # tools/slurm_test.sh: the README's job array on a private Slurm
+  python3 python3-dev pybind11-dev  # src/python: the apfsim module, for Debian's /usr/bin/python3
+  python3-numpy python3-pytest      # the module's arrays; tests/python
+  python3-matplotlib       # examples/python: figures
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )

@@ -4,7 +4,7 @@
 #include "app/files.hpp"
 #include "app/flight.hpp"
 #include "app/output_json.hpp"
-#include "sim/lidar/pcd_writer.hpp"
+#include "app/run_dir.hpp"
 
 #include <fmt/format.h>
 
@@ -60,33 +60,24 @@ void print_summary_line(const RunSummary& r, const std::string& dir) {
              r.real_time_factor, dir);
 }
 
-// Runs one flight into dir; returns the exit code. `summary` receives the
-// run's summary.
+// Runs one flight into dir (run_dir.hpp) and prints its line; returns the
+// exit code. `summary` receives the run's summary.
 int run_one(const scenario::Scenario& s, const Method& method, const std::string& dir, bool save_clouds,
             const RenderOptions& render, RunSummary* summary, const FaultInjection& fault = {},
             int log_stride = 1) {
-  std::string err;
-  if (!make_dirs(dir, &err)) return bad_input("apfsim: --out " + err);
-  DirLock lock;
-  if (!lock.acquire(dir, &err)) {
-    std::cerr << "apfsim: --out " << err << "\n";
-    return 1;
-  }
   RunOptions opts;
   opts.method = method;
   opts.fault = fault;
   opts.interrupt = interrupt_flag();
-  if (save_clouds) {
-    if (!make_dirs(dir + "/clouds", &err)) return bad_input("apfsim: --out " + err);
-    opts.on_cloud = [dir](int i, double, const std::vector<Eigen::Vector3f>& pts) {
-      sim::write_pcd(dir + fmt::format("/clouds/scan_{:05d}.pcd", i), pts);
-    };
-  }
+  RunDirOptions o;
+  o.save_clouds = save_clouds;
+  o.render = render;
+  o.log_stride = log_stride;
   RunResult result;
-  if (Status st = run_flight(s, opts, &result); !st.ok()) return bad_input(st.message);
-  if (!write_run_outputs(dir, s, result, render, &err, log_stride)) {
-    std::cerr << "apfsim: " << err << "\n";
-    return 1;
+  std::string err;
+  if (int rc = run_into_dir(s, opts, dir, o, &result, &err); rc != 0) {
+    std::cerr << err << "\n";
+    return rc;
   }
   print_summary_line(result.summary, dir);
   if (summary) *summary = result.summary;

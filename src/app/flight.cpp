@@ -246,6 +246,7 @@ planning::MethodContext FlightLoop::method_context() const {
   c.limits = s_.uav.limits;
   c.route_W_m = route_;
   c.offsets_s = stack_.reference_offsets_s();
+  c.scenario_yaml = scenario::to_resolved_yaml(s_, out_->resolved_time_limit_s);
   return c;
 }
 
@@ -342,6 +343,11 @@ void FlightLoop::log_tick(long k, double t, const VehicleState& x, const Traject
 }
 
 FlightLoop::Next FlightLoop::check_end(long k, double t, const VehicleState& x, const Status& mpc_status) {
+  if (Status ms = method_->status(); !ms.ok()) {
+    sum_.status = RunStatus::kDiverged;
+    sum_.message = "method " + method_name(options_.method) + " failed at t = " + std::to_string(t) + " s: " + ms.message;
+    return Next::kStop;
+  }
   const TrajectoryPoint& sp = stack_.setpoint();
   if (mpc_status.code == Status::Code::kNonFinite || !sp.p_W_m.allFinite() || !sp.v_W_mps.allFinite()) {
     sum_.status = RunStatus::kDiverged;

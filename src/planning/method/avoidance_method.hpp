@@ -36,6 +36,11 @@ struct MethodContext {
   AxisLimits limits;            // uav.v_max, uav.a_max
   std::vector<Vec3> route_W_m;  // start followed by the waypoints (the last is the goal)
   std::vector<double> offsets_s;  // the MPC reference sample times from now (tau_i)
+  // The run's whole scenario as resolved YAML (scenario.resolved.yaml), for
+  // methods that read more than the fields above (a Python method's
+  // reset(scenario) gets it as an apfsim.Scenario). Plain text: planning does
+  // not see the scenario layer.
+  std::string scenario_yaml;
 };
 
 // What a method sees in one control tick. Pointers are valid for the call.
@@ -66,6 +71,9 @@ class AvoidanceMethod {
   // Names of the scalar diagnostics (fixed after reset) and this tick's values.
   virtual std::vector<std::string> diagnostic_names() const { return {}; }
   virtual std::vector<double> diagnostics() const { return {}; }
+  // Ok while the method can go on. An error (say a Python method raised)
+  // ends the run `diverged` after the tick it failed in, with its message.
+  virtual Status status() const { return Status::Ok(); }
 };
 
 struct MethodInfo {

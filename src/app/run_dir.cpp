@@ -1,0 +1,42 @@
+#include "app/run_dir.hpp"
+
+#include "app/files.hpp"
+#include "sim/lidar/pcd_writer.hpp"
+
+#include <fmt/format.h>
+
+namespace apfsim::app {
+
+int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::string& dir, const RunDirOptions& o,
+                 RunResult* result, std::string* error) {
+  std::string err;
+  if (!make_dirs(dir, &err)) {
+    *error = "apfsim: --out " + err;
+    return 2;
+  }
+  DirLock lock;
+  if (!lock.acquire(dir, &err)) {
+    *error = "apfsim: --out " + err;
+    return 1;
+  }
+  if (o.save_clouds) {
+    if (!make_dirs(dir + "/clouds", &err)) {
+      *error = "apfsim: --out " + err;
+      return 2;
+    }
+    options.on_cloud = [dir](int i, double, const std::vector<Eigen::Vector3f>& pts) {
+      sim::write_pcd(dir + fmt::format("/clouds/scan_{:05d}.pcd", i), pts);
+    };
+  }
+  if (Status st = run_flight(s, options, result); !st.ok()) {
+    *error = st.message;
+    return 2;
+  }
+  if (!write_run_outputs(dir, s, *result, o.render, &err, o.log_stride)) {
+    *error = "apfsim: " + err;
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace apfsim::app
