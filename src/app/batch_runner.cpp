@@ -3,6 +3,7 @@
 #include "app/batch_internal.hpp"
 
 #include "app/files.hpp"
+#include "app/log_file.hpp"
 #include "app/report.hpp"
 #include "render/bar_plot.hpp"
 
@@ -262,26 +263,32 @@ bool BatchRun::run_job(size_t i) {
   };
   scenario::Scenario s;
   if (Status st = load(job.scenario_path, job.seed, &s); !st.ok()) return failed(st.message);
+  const std::string dir = o_.out_dir + "/" + job.run_dir;
+  std::string e;
+  DirLock lock;  // shards sharing one --out have disjoint run directories; two batches into one do not
+  if (!make_dirs(dir, &e) || !lock.acquire(dir, &e)) {
+    ++write_failures_;
+    return failed(e);
+  }
+  std::string stride_error;
+  const int stride = o_.log_rate_hz > 0.0 ? log_stride_for(o_.log_rate_hz, s.sim.control_rate_hz, &stride_error) : 1;
+  LogCsvFile log(dir + "/log.csv", std::max(1, stride));
   RunOptions ro;
   ro.method = job.method;
   ro.interrupt = o_.interrupt;
+  ro.log_sink = &log;
+  ro.keep_log = false;
   RunResult result;
   if (Status st = run_flight(s, ro, &result); !st.ok()) return failed(st.message);
   if (result.summary.status == RunStatus::kInterrupted) return false;  // not a result: rerun it next time
-  const std::string dir = o_.out_dir + "/" + job.run_dir;
   RenderOptions render;
   render.enabled = o_.render;
   render.width = o_.image_width;
   render.height = o_.image_height;
-  std::string e;
-  bool ok = make_dirs(dir, &e);
-  DirLock lock;  // shards sharing one --out have disjoint run directories; two batches into one do not
-  if (ok) ok = lock.acquire(dir, &e);
+  bool ok = log.finish(&e);
   if (ok) {
     std::unique_lock<std::mutex> l(render_mu_, std::defer_lock);
     if (o_.render) l.lock();
-    std::string stride_error;
-    const int stride = o_.log_rate_hz > 0.0 ? log_stride_for(o_.log_rate_hz, s.sim.control_rate_hz, &stride_error) : 1;
     ok = write_run_outputs(dir, s, result, render, &e, std::max(1, stride));
   }
   BatchRow r;

@@ -69,6 +69,7 @@ int run_one(const scenario::Scenario& s, const Method& method, const std::string
   opts.method = method;
   opts.fault = fault;
   opts.interrupt = interrupt_flag();
+  opts.keep_log = false;  // streamed to log.csv: memory stays bounded however long the flight
   RunDirOptions o;
   o.save_clouds = save_clouds;
   o.render = render;

@@ -73,6 +73,8 @@ class FlightLoop {
   enum class Next { kContinue, kStop };
 
   Status plan();
+  // Every 10th point of traj.sample_uniform(control rate) and its end, without keeping the rest.
+  void planned_path(const planning::Trajectory& traj);
   Status build_world();
   Status configure_controllers();
   RunMetricsConfig metrics_config() const;
@@ -112,6 +114,7 @@ class FlightLoop {
   planning::ApfSupervisor supervisor_;
   planning::Replanner replanner_;  // mission.replan (never: only watches the waypoints)
   std::optional<RunMetrics> metrics_;
+  BoundedSeries series_;
 
   std::vector<Vec3> reference_;
   std::vector<PerceivedObstacle> obstacles_;
@@ -134,11 +137,23 @@ Status FlightLoop::plan() {
   const planning::Trajectory& traj = out_->trajectory;
   sum_.planned_duration_s = traj.duration_s();
   sum_.planned_length_m = traj.path().arc_length_m();
-  out_->planned_samples = traj.sample_uniform(s_.sim.control_rate_hz);
+  planned_path(traj);
   const double time_limit = s_.time_limit_s ? *s_.time_limit_s : 3.0 * traj.duration_s() + 30.0;
   out_->resolved_time_limit_s = time_limit;
   sum_.time_limit_s = time_limit;
   return Status::Ok();
+}
+
+void FlightLoop::planned_path(const planning::Trajectory& traj) {
+  // The loop of Trajectory::sample_uniform, keeping every 10th sample.
+  const double T = traj.duration_s();
+  const double dt = 1.0 / s_.sim.control_rate_hz;
+  for (size_t k = 0;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (t >= T - 1e-12 * std::max(1.0, T)) break;
+    if (k % 10 == 0) out_->planned_path_W_m.push_back(traj.sample(t).p_W_m);
+  }
+  out_->planned_path_W_m.push_back(traj.sample(T).p_W_m);
 }
 
 Status FlightLoop::build_world() {
@@ -217,7 +232,9 @@ Status FlightLoop::setup() {
   metrics_.emplace(metrics_config());
   moving_ = has_moving_obstacles(world_);
   obstacle_log_every_ = std::max<long>(1, std::lround(s_.sim.control_rate_hz / kObstacleLogRate_hz));
-  out_->log.reserve(static_cast<size_t>(std::min<long>(max_ticks_ + 1, 2'000'000)));
+  if (options_.keep_log) out_->log.reserve(static_cast<size_t>(std::min<long>(max_ticks_ + 1, 2'000'000)));
+  if (options_.log_sink) options_.log_sink->begin(out_->diagnostic_names);
+  out_->log_streamed = options_.log_sink != nullptr;
   sum_.status = RunStatus::kTimeout;
   fault_pending_ = options_.fault.kind != Fault::kNone;
   return Status::Ok();
@@ -338,7 +355,9 @@ void FlightLoop::log_tick(long k, double t, const VehicleState& x, const Traject
       out_->obstacle_log.push_back({t, static_cast<int>(i), pose_at(world_.obstacles[i], t).translation()});
     }
   }
-  out_->log.push_back(*row);
+  series_.add(*row);
+  if (options_.log_sink) options_.log_sink->add(*row);
+  if (options_.keep_log) out_->log.push_back(std::move(*row));
   sum_.sim_time_s = t;
 }
 
@@ -450,6 +469,7 @@ void FlightLoop::finish() {
   }
   if (sum_.scans > 0) sum_.perception_ms_per_scan = 1e3 * perception_s_ / sum_.scans;
   if (sensing_) out_->last_cloud = sensing_->last_scan().points_W_m;
+  out_->series = std::move(series_).finish();
   sum_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();
   sum_.real_time_factor = sum_.wall_time_s > 0 ? sum_.sim_time_s / sum_.wall_time_s : 0.0;
 }

@@ -5,6 +5,7 @@
 
 #include "core/geometry.hpp"
 #include "core/types.hpp"
+#include "app/run_series.hpp"
 #include "planning/planning.hpp"
 #include "scenario/scenario.hpp"
 
@@ -114,9 +115,11 @@ struct TrackSample {
 
 struct RunResult {
   RunSummary summary;
-  std::vector<LogRow> log;
+  std::vector<LogRow> log;                            // every control tick, with RunOptions::keep_log
+  bool log_streamed = false;                          // the rows went to RunOptions::log_sink
+  RunSeries series;                                   // what the images draw (bounded: run_series.hpp)
   planning::Trajectory trajectory;
-  std::vector<TrajectoryPoint> planned_samples;       // 100 Hz
+  std::vector<Vec3> planned_path_W_m;                 // the plan at every 10th control tick and its end
   std::vector<Eigen::Isometry3d> pose_history;        // 1 Hz, for renders
   std::vector<Eigen::Vector3f> last_cloud;            // last LiDAR scan (world)
   std::vector<ObstacleSample> obstacle_log;           // 10 Hz, moving obstacles only
@@ -140,8 +143,22 @@ struct FaultInjection {
 // "state@2.5" -> {kVehicleState, 2.5}; false (with *err set) on a bad text.
 bool parse_fault(const std::string& text, FaultInjection* out, std::string* err);
 
+// Where the log rows go as the flight makes them (log.csv streamed to its
+// file: log_file.hpp), so that a long run need not hold them all.
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  // Once, before the first row: the method's diagnostics (m_<name> columns).
+  virtual void begin(const std::vector<std::string>& diagnostic_names) = 0;
+  virtual void add(const LogRow& row) = 0;
+};
+
 struct RunOptions {
   Method method = Method::kModified;
+  // Every row also goes to log_sink when set; keep_log false keeps none in
+  // RunResult::log (its memory then stays bounded however long the run).
+  LogSink* log_sink = nullptr;
+  bool keep_log = true;
   // Called with every scan's cloud (world frame) when set (--save-clouds).
   std::function<void(int scan_index, double t_s, const std::vector<Eigen::Vector3f>&)> on_cloud;
   // Set from a signal handler: the run ends with status `interrupted`.

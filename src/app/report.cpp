@@ -4,6 +4,7 @@
 
 #include "app/files.hpp"
 #include "app/moving_view.hpp"
+#include "app/run_series.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
 #include "sim/vehicle_model.hpp"
@@ -24,34 +25,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The logged series the images are drawn from.
-struct RunSeries {
-  std::vector<double> t_s;
-  std::vector<Vec3> p_W_m, rpy_rad;
-  std::vector<Vec3> f_t;
-  std::vector<double> f_t_norm;
-  std::vector<std::uint8_t> active;
-};
-
 // Every plan of a run, as points: the first (dashed in the images) and the
 // re-plans (mission.replan; dotted in xy.png).
 struct Plans {
   std::vector<Vec3> first;
   std::vector<std::vector<Vec3>> later;
 };
-
-RunSeries series_from_log(const std::vector<LogRow>& log) {
-  RunSeries s;
-  for (const auto& r : log) {
-    s.t_s.push_back(r.t_s);
-    s.p_W_m.push_back(r.p_W_m);
-    s.rpy_rad.push_back(r.rpy_rad);
-    s.f_t.push_back(r.f_t);
-    s.f_t_norm.push_back(r.f_t_norm);
-    s.active.push_back(r.apf_active ? 1 : 0);
-  }
-  return s;
-}
 
 bool read_series(const std::string& path, RunSeries* out, std::string* error) {
   std::ifstream in(path);
@@ -331,12 +310,14 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
                          error)) {
     return false;
   }
-  std::string csv = log_csv_header(r.diagnostic_names);
-  const size_t stride = static_cast<size_t>(std::max(1, log_stride));
-  csv.reserve(r.log.size() / stride * 330 + 330 + csv.size());
-  for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);
-  if (!r.log.empty() && (r.log.size() - 1) % stride != 0) csv += log_csv_row(r.log.back());
-  if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
+  if (!r.log_streamed) {
+    std::string csv = log_csv_header(r.diagnostic_names);
+    const size_t stride = static_cast<size_t>(std::max(1, log_stride));
+    csv.reserve(r.log.size() / stride * 330 + 330 + csv.size());
+    for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);
+    if (!r.log.empty() && (r.log.size() - 1) % stride != 0) csv += log_csv_row(r.log.back());
+    if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
+  }
   if (!r.obstacle_log.empty() && !write_file_atomic(dir + "/obstacles.csv", obstacles_csv(r.obstacle_log), error)) {
     return false;
   }
@@ -344,11 +325,10 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
   if (!r.replans.empty() && !write_file_atomic(dir + "/plans.csv", plans_csv(r.replans), error)) return false;
   if (render.enabled) {
     Plans plans;
-    for (size_t i = 0; i < r.planned_samples.size(); i += 10) plans.first.push_back(r.planned_samples[i].p_W_m);
-    if (!r.planned_samples.empty()) plans.first.push_back(r.planned_samples.back().p_W_m);
+    plans.first = r.planned_path_W_m;
     for (const ReplanRecord& p : r.replans) plans.later.push_back(p.points_W_m);
     if (!draw_run_images(dir, s, method_name(r.summary.method), run_status_name(r.summary.status),
-                         series_from_log(r.log), plans, r.last_cloud, render, error)) {
+                         r.series, plans, r.last_cloud, render, error)) {
       return false;
     }
   }

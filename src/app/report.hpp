@@ -24,8 +24,9 @@ struct RenderOptions {
 // when rate_hz is not a whole fraction control_rate_hz / n.
 int log_stride_for(double rate_hz, double control_rate_hz, std::string* error);
 
-// Writes every output of a run into dir (each file atomically). The images
-// are drawn from the full log in memory, whatever the stride.
+// Writes every output of a run into dir (each file atomically): log.csv from
+// r.log at log_stride unless the run streamed it (r.log_streamed: a
+// LogCsvFile, log_file.hpp, has written it), the images from r.series.
 bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, const RunResult& r,
                        const RenderOptions& render, std::string* error, int log_stride = 1);
 

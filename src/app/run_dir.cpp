@@ -1,6 +1,7 @@
 #include "app/run_dir.hpp"
 
 #include "app/files.hpp"
+#include "app/log_file.hpp"
 #include "sim/lidar/pcd_writer.hpp"
 
 #include <fmt/format.h>
@@ -28,9 +29,15 @@ int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::str
       sim::write_pcd(dir + fmt::format("/clouds/scan_{:05d}.pcd", i), pts);
     };
   }
+  LogCsvFile log(dir + "/log.csv", o.log_stride);
+  options.log_sink = &log;
   if (Status st = run_flight(s, options, result); !st.ok()) {
     *error = st.message;
     return 2;
+  }
+  if (!log.finish(&err)) {
+    *error = "apfsim: " + err;
+    return 1;
   }
   if (!write_run_outputs(dir, s, *result, o.render, &err, o.log_stride)) {
     *error = "apfsim: " + err;

@@ -21,7 +21,9 @@ struct RunDirOptions {
 // Flies s into dir. Returns the exit code: 0 done, 1 an output could not be
 // written or the directory is in use, 2 bad input (the scenario cannot be
 // flown, the directory cannot be made); *error is then one line.
-// options.on_cloud is set here when save_clouds is.
+// log.csv is streamed during the flight (log_file.hpp); options.keep_log
+// decides whether result->log also holds the rows. options.on_cloud is set
+// here when save_clouds is.
 int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::string& dir, const RunDirOptions& o,
                  RunResult* result, std::string* error);
 
