@@ -3,8 +3,12 @@
 //                    no LiDAR (target: 200x real time).
 //  BM_PaperScenario: a paper scenario with the full VLP-16 at 10 Hz,
 //                    clustering and APF (target: 25x real time).
+//  BM_PhysicsStep:   one 1 kHz Bullet step of the vehicle hovering in S4's
+//                    world (rotor forces, drag, broadphase, contacts).
 #include "app/flight.hpp"
 #include "scenario/scenario.hpp"
+#include "sim/physics_world.hpp"
+#include "sim/vehicle_model.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -49,5 +53,24 @@ BENCHMARK_CAPTURE(BM_PaperScenario, s2_small_obstacles, "scenarios/s2_small_obst
 BENCHMARK_CAPTURE(BM_PaperScenario, s3_cylinders, "scenarios/s3_cylinders.yaml")
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(BM_PaperScenario, s4_maze, "scenarios/s4_maze.yaml")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+static void BM_PhysicsStep(benchmark::State& state) {
+  const auto s = load("scenarios/s4_maze.yaml", {});
+  sim::VehicleModel vehicle;
+  if (!sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vehicle).ok()) std::abort();
+  sim::PhysicsConfig pc;
+  pc.rate_hz = s.sim.physics_rate_hz;
+  sim::PhysicsWorld physics(vehicle, s.world(), pc);
+  physics.reset(s.uav.start_W_m, s.uav.start_yaw_rad);
+  const std::vector<double> hover(vehicle.params.rotors.size(), physics.hover_thrust_per_rotor_N());
+  long k = 0;
+  for (auto _ : state) {
+    if (++k % 1000 == 0) physics.reset(s.uav.start_W_m, s.uav.start_yaw_rad);  // stay near the start
+    physics.set_rotor_commands(hover);
+    physics.step();
+    benchmark::DoNotOptimize(physics.state().p_W_m.z());
+  }
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
