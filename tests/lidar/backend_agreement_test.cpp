@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
 namespace apfsim::sim {
 namespace {
@@ -89,6 +90,40 @@ TEST(BackendAgreement, BothMatchABruteForceClosedFormCaster) {
   EXPECT_GE(e.fraction(), 0.9999);
   EXPECT_LT(e.max_err, 5e-3);  // exact up to float rounding
   EXPECT_GE(b.fraction(), 0.9999);
+}
+
+// The packets of set_layout (one channel over 16 consecutive columns; the
+// scan's 1800 columns end in a half-full block of 8) change only how rays
+// are grouped: every hit is the one single-ray casting finds, bit for bit.
+TEST(BackendAgreement, EmbreeChannelPacketsGiveTheSingleRayHitsBitForBit) {
+  const ScanPattern pattern{LidarConfig{}};
+  ASSERT_EQ(pattern.rays() % 16, 0);
+  for (const WorldGeometry& g : {testing::mixed_world(7), testing::mixed_world(11, 32)}) {
+    EmbreeRayCaster single(g, EmbreeRayCaster::Mode::kSingle);
+    EmbreeRayCaster channels(g, EmbreeRayCaster::Mode::kPacket16);
+    channels.set_layout(pattern.channels());
+    EmbreeRayCaster columns(g, EmbreeRayCaster::Mode::kPacket16);  // no layout: 16 consecutive rays
+    for (const Pose& ps : poses()) {
+      const Mat3 R = testing::pose(ps.p, ps.yaw, ps.pitch, ps.roll).linear();
+      RayHits a, b, c;
+      single.cast(ps.p, R, pattern.directions_S(), 100.0, &a);
+      channels.cast(ps.p, R, pattern.directions_S(), 100.0, &b);
+      columns.cast(ps.p, R, pattern.directions_S(), 100.0, &c);
+      ASSERT_EQ(a.range_m.size(), b.range_m.size());
+      for (size_t i = 0; i < a.range_m.size(); ++i) {
+        ASSERT_EQ(a.object[i], b.object[i]) << "ray " << i;
+        ASSERT_EQ(std::memcmp(&a.range_m[i], &b.range_m[i], sizeof(float)), 0) << "ray " << i;
+        ASSERT_EQ(std::memcmp(&a.range_m[i], &c.range_m[i], sizeof(float)), 0) << "ray " << i;
+      }
+    }
+    // Directions that are not whole columns fall back to consecutive packets.
+    std::vector<Vec3> odd(pattern.directions_S().begin(), pattern.directions_S().begin() + 16 * 7 + 5);
+    RayHits a, b;
+    single.cast(Vec3(0, 0, 2), Mat3::Identity(), odd, 100.0, &a);
+    channels.cast(Vec3(0, 0, 2), Mat3::Identity(), odd, 100.0, &b);
+    EXPECT_EQ(a.object, b.object);
+    EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0);
+  }
 }
 
 TEST(BackendAgreement, BulletsOwnConvexCastIsOnlyApproximate) {

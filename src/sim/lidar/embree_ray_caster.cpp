@@ -264,6 +264,7 @@ struct CastJob {
   Eigen::Matrix3f R_WS;
   float ox = 0.0f, oy = 0.0f, oz = 0.0f;  // origin, world, m
   float tfar = 0.0f;                      // range_max, m
+  size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
   Eigen::Vector3f dir_W(size_t i) const { return R_WS * (*dirs_S)[i].cast<float>(); }
@@ -292,11 +293,12 @@ void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
   r->flags = 0;
 }
 
-void fill_packet(const CastJob& job, size_t base, size_t cnt, int* valid, RTCRayHit16* p) {
+// Lane k holds ray idx[k] (k < cnt); the other lanes are off.
+void fill_packet(const CastJob& job, const size_t* idx, size_t cnt, int* valid, RTCRayHit16* p) {
   for (size_t k = 0; k < 16; ++k) {
     const bool on = k < cnt;
     valid[k] = on ? -1 : 0;
-    const Eigen::Vector3f d = on ? job.dir_W(base + k) : Eigen::Vector3f(1, 0, 0);
+    const Eigen::Vector3f d = on ? job.dir_W(idx[k]) : Eigen::Vector3f(1, 0, 0);
     p->ray.org_x[k] = job.ox;
     p->ray.org_y[k] = job.oy;
     p->ray.org_z[k] = job.oz;
@@ -307,7 +309,7 @@ void fill_packet(const CastJob& job, size_t base, size_t cnt, int* valid, RTCRay
     p->ray.time[k] = 0.0f;
     p->ray.tfar[k] = job.tfar;
     p->ray.mask[k] = 0xFFFFFFFFu;
-    p->ray.id[k] = static_cast<unsigned>(base + k);
+    p->ray.id[k] = static_cast<unsigned>(on ? idx[k] : 0);
     p->ray.flags[k] = 0;
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
@@ -360,18 +362,38 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   const bool with_moving = moving.scene != nullptr;
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
   alignas(64) int valid[16];
-  for (size_t base = 0; base < n; base += 16) {
-    const size_t cnt = std::min<size_t>(16, n - base);
-    fill_packet(*job, base, cnt, valid, &p);
+  size_t idx[16];
+  auto packet = [&](size_t cnt) {
+    fill_packet(*job, idx, cnt, valid, &p);
     rtcIntersect16(valid, fixed.scene, &job->ctx, &p);
-    for (size_t k = 0; k < cnt; ++k) record(fixed, job->out, base + k, p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
-    if (!with_moving) continue;
+    for (size_t k = 0; k < cnt; ++k) record(fixed, job->out, idx[k], p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
+    if (!with_moving) return;
     for (size_t k = 0; k < 16; ++k) {
       p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
       p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
     rtcIntersect16(valid, moving.scene, &job->ctx, &p);
-    for (size_t k = 0; k < cnt; ++k) record(moving, job->out, base + k, p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
+    for (size_t k = 0; k < cnt; ++k) record(moving, job->out, idx[k], p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
+  };
+  const size_t per_column = job->rays_per_column;
+  if (per_column > 1 && n % per_column == 0) {
+    // One channel over 16 consecutive columns: neighbouring azimuths at one
+    // elevation stay together through the BVH (about 3x fewer node visits
+    // than the 16 elevations of one column, which fan out over 30 deg).
+    const size_t columns = n / per_column;
+    for (size_t c0 = 0; c0 < columns; c0 += 16) {
+      const size_t cnt = std::min<size_t>(16, columns - c0);
+      for (size_t ch = 0; ch < per_column; ++ch) {
+        for (size_t k = 0; k < cnt; ++k) idx[k] = (c0 + k) * per_column + ch;
+        packet(cnt);
+      }
+    }
+    return;
+  }
+  for (size_t base = 0; base < n; base += 16) {
+    const size_t cnt = std::min<size_t>(16, n - base);
+    for (size_t k = 0; k < cnt; ++k) idx[k] = base + k;
+    packet(cnt);
   }
 }
 
@@ -387,6 +409,7 @@ void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::
   job.oy = static_cast<float>(origin_W_m.y());
   job.oz = static_cast<float>(origin_W_m.z());
   job.tfar = static_cast<float>(range_max_m);
+  job.rays_per_column = static_cast<size_t>(rays_per_column_);
   job.out = out;
   rtcInitIntersectContext(&job.ctx);
   job.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;

@@ -32,7 +32,8 @@ class EmbreeRayCaster final : public RayCaster {
   enum class Mode {
     kSingle,    // rtcIntersect1, one ray at a time
     kStream,    // rtcIntersect1M over the whole scan
-    kPacket16,  // rtcIntersect16, 16 consecutive rays per packet (one VLP-16 column)
+    kPacket16,  // rtcIntersect16, 16 rays per packet: one channel of 16 consecutive columns
+                // after set_layout (the Lidar's), else 16 consecutive rays
   };
 
   // Throws std::runtime_error if Embree fails to create the device or scene.
@@ -52,11 +53,13 @@ class EmbreeRayCaster final : public RayCaster {
   void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
             double range_max_m, RayHits* out) override;
   const char* name() const override { return "embree"; }
+  void set_layout(int rays_per_column) override { rays_per_column_ = rays_per_column < 1 ? 1 : rays_per_column; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   Mode mode_;
+  int rays_per_column_ = 1;
 };
 
 }  // namespace apfsim::sim

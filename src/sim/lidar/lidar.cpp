@@ -8,6 +8,7 @@ namespace apfsim::sim {
 Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
     : config_(config), pattern_(config), caster_(std::move(caster)) {
   if (!caster_) throw std::invalid_argument("Lidar: null ray caster");
+  caster_->set_layout(pattern_.channels());
 }
 
 void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, LidarScan* out) {

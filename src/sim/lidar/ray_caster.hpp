@@ -37,6 +37,12 @@ class RayCaster {
   virtual void set_time(double t_s) = 0;
 
   virtual const char* name() const = 0;
+
+  // A hint: the directions come in columns of rays_per_column (a scan
+  // pattern's channels, column after column; the Lidar gives it), which a
+  // packet caster may regroup. The hits stay in the directions' order and
+  // are the same whatever the grouping.
+  virtual void set_layout(int /*rays_per_column*/) {}
 };
 
 }  // namespace apfsim::sim
