@@ -22,9 +22,12 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
       if (physics == nullptr) return Status::Error(Status::Code::kInvalidInput, "bullet ray caster needs the physics world");
       sim::BulletRayCaster::Options o;
       o.ignore = physics->vehicle_object();
+      o.frame_origin_W_m = &physics->origin_W_m();
       caster = std::make_shared<sim::BulletRayCaster>(physics->collision_world(), o);
     } else {
-      caster = std::make_shared<sim::EmbreeRayCaster>(s.world());
+      // Its frame at the start's grid point: the physics' first origin too.
+      caster = std::make_shared<sim::EmbreeRayCaster>(s.world(), sim::EmbreeRayCaster::Mode::kPacket16,
+                                                      grid_origin_W_m(s.uav.start_W_m));
     }
     sensing->lidar_ = std::make_unique<sim::Lidar>(static_cast<const sim::LidarConfig&>(s.sensor), caster);
   } catch (const std::exception& e) {

@@ -6,6 +6,7 @@
 #include "core/types.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -56,8 +57,21 @@ inline Eigen::Isometry3d pose_from_xyz_rpy(const Vec3& xyz_m, const Vec3& rpy_ra
 
 struct WorldGeometry {
   bool ground = true;  // plane z = 0
+  // The ground is 2 km square (x and y within 1000 m of this centre): the
+  // grid point of the start (grid_origin_W_m), so that a mission far from the
+  // world's origin has its ground too. z is ignored.
+  Vec3 ground_centre_W_m = Vec3::Zero();
   std::vector<Shape> obstacles;
 };
+
+// The floating origin's grid (sim::PhysicsWorld; the Embree LiDAR's frame):
+// the point of the 256 m grid nearest p (per axis). Multiples of 256 m are
+// exact in float up to 2^32 m, so moving a float coordinate by one is exact.
+constexpr double kOriginGrid_m = 256.0;
+inline Vec3 grid_origin_W_m(const Vec3& p_W_m) {
+  return Vec3(kOriginGrid_m * std::round(p_W_m.x() / kOriginGrid_m), kOriginGrid_m * std::round(p_W_m.y() / kOriginGrid_m),
+              kOriginGrid_m * std::round(p_W_m.z() / kOriginGrid_m));
+}
 
 // True if any obstacle's motion is moving().
 inline bool has_moving_obstacles(const WorldGeometry& world) {

@@ -315,6 +315,7 @@ void load_impl(const std::string& text, const std::string& path, const std::vect
 WorldGeometry Scenario::world() const {
   WorldGeometry w;
   w.ground = ground;
+  w.ground_centre_W_m = grid_origin_W_m(Vec3(uav.start_W_m.x(), uav.start_W_m.y(), 0.0));
   for (const auto& o : obstacles) w.obstacles.push_back(o.shape);
   return w;
 }

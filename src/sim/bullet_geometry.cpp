@@ -22,10 +22,12 @@ btTransform to_bt(const Eigen::Isometry3d& X) {
 
 }  // namespace
 
-void BulletStaticGeometry::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& X, int index) {
+void BulletStaticGeometry::add_static(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_W,
+                                      int index) {
   auto obj = std::make_unique<btCollisionObject>();
   obj->setCollisionShape(shape.get());
-  obj->setWorldTransform(X);
+  obj->setWorldTransform(to_bt(X_W));
+  statics_.push_back({obj.get(), X_W});
   obj->setUserIndex(index);
   // Static: never tested against other static objects (the ground and a
   // mesh resting on it would otherwise be a permanent contact pair).
@@ -109,9 +111,8 @@ BulletStaticGeometry::BulletStaticGeometry(const WorldGeometry& geometry, btColl
     // better conditioned, and 1 km covers any scenario.
     auto ground = std::make_unique<btBoxShape>(btVector3(1000, 1000, 1));
     ground->setMargin(0.0);
-    btTransform X;
-    X.setIdentity();
-    X.setOrigin(btVector3(0, 0, -1));
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Vec3(geometry.ground_centre_W_m.x(), geometry.ground_centre_W_m.y(), -1);
     add_static(std::move(ground), X, -1);
   }
   for (size_t i = 0; i < geometry.obstacles.size(); ++i) {
@@ -119,19 +120,40 @@ BulletStaticGeometry::BulletStaticGeometry(const WorldGeometry& geometry, btColl
     if (s.motion.moving()) {
       add_moving(make_shape(s), s, static_cast<int>(i));
     } else {
-      add_static(make_shape(s), to_bt(s.X_WS), static_cast<int>(i));
+      add_static(make_shape(s), s.X_WS, static_cast<int>(i));
     }
   }
 }
 
 void BulletStaticGeometry::set_time(double t_s) {
+  t_s_ = t_s;
   for (const Moving& m : moving_) {
-    const Vec3 p_W_m = pose_at(m.pose_only, t_s).translation();
+    const Vec3 p_W_m = pose_at(m.pose_only, t_s).translation() - origin_W_m_;
     m.object->getWorldTransform().setOrigin(btVector3(static_cast<btScalar>(p_W_m.x()),
                                                       static_cast<btScalar>(p_W_m.y()),
                                                       static_cast<btScalar>(p_W_m.z())));
     world_->updateSingleAabb(m.object);
   }
+}
+
+void BulletStaticGeometry::set_origin(const Vec3& origin_W_m) {
+  const Vec3 shift = origin_W_m - origin_W_m_;
+  origin_W_m_ = origin_W_m;
+  for (const Static& st : statics_) {
+    Eigen::Isometry3d X = st.X_W;
+    X.translation() -= origin_W_m_;
+    st.object->setWorldTransform(to_bt(X));
+    world_->updateSingleAabb(st.object);
+  }
+  for (const Moving& m : moving_) {
+    // The previous-step pose moves with the frame: the velocity Bullet
+    // derives from the two stays what it was.
+    btTransform prev = m.object->getInterpolationWorldTransform();
+    prev.setOrigin(prev.getOrigin() - btVector3(static_cast<btScalar>(shift.x()), static_cast<btScalar>(shift.y()),
+                                                static_cast<btScalar>(shift.z())));
+    m.object->setInterpolationWorldTransform(prev);
+  }
+  set_time(t_s_);
 }
 
 BulletStaticGeometry::~BulletStaticGeometry() {

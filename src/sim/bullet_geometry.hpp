@@ -43,9 +43,18 @@ class BulletStaticGeometry {
   void set_time(double t_s);
   bool has_moving() const { return !moving_.empty(); }
 
+  // The floating origin (PhysicsWorld): Bullet's coordinates are the world's
+  // minus origin_W_m, so that float keeps its precision far from the world's
+  // origin. Re-places every object from its double-precision world pose
+  // (moving ones at the time last set, their previous-step pose shifted
+  // alike so that their velocity is unchanged). Origin 0 (the default) is the
+  // world frame itself.
+  void set_origin(const Vec3& origin_W_m);
+  const Vec3& origin_W_m() const { return origin_W_m_; }
+
  private:
   struct MeshData;
-  void add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& X, int index);
+  void add_static(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& X_W, int index);
   void add_moving(std::unique_ptr<btCollisionShape> shape, const Shape& s, int index);
   std::unique_ptr<btCollisionShape> make_shape(const Shape& s);  // keeps a mesh's data in meshes_
 
@@ -53,7 +62,14 @@ class BulletStaticGeometry {
     btCollisionObject* object = nullptr;
     Shape pose_only;  // X_WS and motion of the obstacle (no mesh): for pose_at
   };
+  struct Static {
+    btCollisionObject* object = nullptr;
+    Eigen::Isometry3d X_W;  // its pose in the world (double)
+  };
   std::vector<Moving> moving_;
+  std::vector<Static> statics_;
+  Vec3 origin_W_m_ = Vec3::Zero();
+  double t_s_ = 0.0;  // the time set last
   btCollisionWorld* world_;
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<MeshData>> meshes_;

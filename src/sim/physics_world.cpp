@@ -96,10 +96,33 @@ double PhysicsWorld::hover_thrust_per_rotor_N() const {
   return params_.mass_kg * kGravity_mps2 / static_cast<double>(params_.rotors.size());
 }
 
+Vec3 PhysicsWorld::to_world(const btVector3& p) const {
+  // Origin 0 adds nothing (not even +0.0 to a -0.0): the world frame itself.
+  return origin_W_m_.isZero(0.0) ? eig(p) : Vec3(eig(p) + origin_W_m_);
+}
+
+void PhysicsWorld::move_origin(const Vec3& p_W_m) {
+  const Vec3 o = grid_origin_W_m(p_W_m);
+  if (o == origin_W_m_) return;
+  const Vec3 shift = o - origin_W_m_;
+  origin_W_m_ = o;
+  auto& body = *impl_->body;
+  btTransform X = body.getWorldTransform();
+  X.setOrigin(X.getOrigin() - bt(shift));  // exact: both on the float grid of the larger
+  body.setWorldTransform(X);
+  body.getMotionState()->setWorldTransform(X);
+  btTransform Xi = body.getInterpolationWorldTransform();
+  Xi.setOrigin(Xi.getOrigin() - bt(shift));
+  body.setInterpolationWorldTransform(Xi);
+  impl_->statics->set_origin(origin_W_m_);
+  impl_->world.updateSingleAabb(&body);
+}
+
 void PhysicsWorld::reset(const Vec3& p_W_m, double yaw_rad) {
+  move_origin(p_W_m);
   btTransform X;
   X.setIdentity();
-  X.setOrigin(bt(p_W_m));
+  X.setOrigin(bt(Vec3(p_W_m - origin_W_m_)));
   X.setRotation(btQuaternion(btVector3(0, 0, 1), yaw_rad));
   auto& body = *impl_->body;
   body.setWorldTransform(X);
@@ -166,13 +189,17 @@ void PhysicsWorld::step() {
   impl_->statics->set_time(t_end_s);
   impl_->world.stepSimulation(dt_s_, 0, dt_s_);
   time_s_ = t_end_s;
+  const btVector3& p = body.getWorldTransform().getOrigin();
+  if (std::max({std::abs(p.x()), std::abs(p.y()), std::abs(p.z())}) > kRecentre_m) {
+    move_origin(to_world(p));
+  }
 }
 
 VehicleState PhysicsWorld::state() const {
   const auto& body = *impl_->body;
   const btTransform& X = body.getWorldTransform();
   VehicleState s;
-  s.p_W_m = eig(X.getOrigin());
+  s.p_W_m = to_world(X.getOrigin());
   const btQuaternion q = X.getRotation();
   s.q_WB = Quat(q.w(), q.x(), q.y(), q.z()).normalized();
   s.v_W_mps = eig(body.getLinearVelocity());
@@ -197,7 +224,7 @@ ContactInfo PhysicsWorld::contact() const {
       if (pt.getDistance() <= 0.0) {
         info.in_contact = true;
         info.obstacle_index = other->getUserIndex();
-        info.p_W_m = eig(pt.getPositionWorldOnB());
+        info.p_W_m = to_world(pt.getPositionWorldOnB());
         return info;
       }
     }

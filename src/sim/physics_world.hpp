@@ -3,6 +3,19 @@
 // first-order motors whose thrust acts along body +z at the rotor hub; rotor
 // drag gives the yaw reaction torque; linear air drag acts at the CoM.
 // Bullet types stay behind this interface.
+//
+// Floating origin: Bullet is the single-precision build, whose float moves
+// in 2 mm steps at 19 km (a 1 kHz step slower than 1 m/s would round to no
+// motion). Its coordinates are therefore the world's minus an origin kept
+// near the vehicle: reset() puts it on the kOriginGrid_m grid point nearest
+// the start, and a step that leaves the vehicle more than kRecentre_m from it
+// (on any axis) moves it by whole grid cells to the grid point nearest the
+// vehicle; the vehicle's float position then shifts exactly (a multiple of
+// 256 m), every obstacle is placed again from its double-precision pose.
+// Everything this interface gives and takes is in the world frame (double);
+// collision_world() is in Bullet's frame: world minus origin_W_m().
+// A scenario within 128 m of the world origin that stays within 512 m of
+// its start never moves the origin off 0.
 #pragma once
 
 #include "core/geometry.hpp"
@@ -14,6 +27,7 @@
 
 class btCollisionWorld;
 class btCollisionObject;
+class btVector3;
 
 namespace apfsim::sim {
 
@@ -72,9 +86,15 @@ class PhysicsWorld {
   const btCollisionObject* vehicle_object() const;
   int vehicle_user_index() const { return kVehicleIndex; }
   static constexpr int kVehicleIndex = -100;
+  // Bullet's frame: a world point p_W is p_W - origin_W_m() in collision_world().
+  const Vec3& origin_W_m() const { return origin_W_m_; }
+  static constexpr double kRecentre_m = 512.0;
 
  private:
   void reset_moving_obstacles();
+  // Moves the origin to the grid point nearest p_W_m (nothing if it is there).
+  void move_origin(const Vec3& p_W_m);
+  Vec3 to_world(const btVector3& p_bullet) const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -83,6 +103,7 @@ class PhysicsWorld {
   std::vector<double> thrust_N_;
   double dt_s_;
   double time_s_ = 0.0;
+  Vec3 origin_W_m_ = Vec3::Zero();
 };
 
 }  // namespace apfsim::sim

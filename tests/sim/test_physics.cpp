@@ -108,3 +108,65 @@ TEST(Physics, StaticObstaclesRestingOnTheGroundMakeNoContactPairs) {
   EXPECT_EQ(phys.contact_manifolds(), 0);
   EXPECT_FALSE(phys.contact().in_contact);
 }
+
+// The floating origin (physics_world.hpp): a flight far from the world's
+// origin is the flight near it, shifted. Same commands from a start on the
+// grid (90112 = 352 x 256 m) and from the origin: the far states are the
+// near ones plus the offset, bit for bit (Bullet's float sees the same
+// numbers); the ground moved with the start (WorldGeometry::ground_centre_W_m).
+TEST(FloatingOrigin, AFlightFarFromTheOriginIsTheFlightNearItBitForBit) {
+  const auto m = kopterworx();
+  const Vec3 offset(90112.0, -90112.0, 0.0);
+  WorldGeometry near_w, far_w;
+  far_w.ground_centre_W_m = offset;
+  sim::PhysicsWorld near_p(m, near_w, {}), far_p(m, far_w, {});
+  near_p.reset(Vec3(1.5, -2.25, 0.6), 0.4);
+  far_p.reset(offset + Vec3(1.5, -2.25, 0.6), 0.4);
+  EXPECT_EQ(far_p.origin_W_m(), offset);
+  EXPECT_TRUE(near_p.origin_W_m().isZero(0.0));
+  std::vector<double> cmd(4, near_p.hover_thrust_per_rotor_N());
+  bool touched = false;
+  for (int i = 0; i < 3000; ++i) {
+    cmd[i % 4] = near_p.hover_thrust_per_rotor_N() * (i < 1500 ? 1.02 : 0.6);  // tilt, climb, then drop to the ground
+    near_p.set_rotor_commands(cmd);
+    far_p.set_rotor_commands(cmd);
+    near_p.step();
+    far_p.step();
+    const VehicleState a = near_p.state(), b = far_p.state();
+    ASSERT_EQ(b.p_W_m - offset, a.p_W_m) << "step " << i;
+    ASSERT_EQ(b.v_W_mps, a.v_W_mps) << "step " << i;
+    ASSERT_EQ(near_p.contact().in_contact, far_p.contact().in_contact) << "step " << i;
+    touched |= far_p.contact().in_contact;
+  }
+  EXPECT_TRUE(touched);  // the far ground is there too
+}
+
+// Leaving kRecentre_m of the origin moves it by whole grid cells; the
+// state does not jump, and the motion keeps its resolution.
+TEST(FloatingOrigin, GivenTheVehicleFliesPastTheRecentreDistanceThenTheOriginFollowsWithoutAJump) {
+  const auto m = kopterworx();
+  WorldGeometry w;
+  w.ground = false;
+  sim::PhysicsWorld p(m, w, {});
+  p.reset(Vec3(0, 0, 50), 0.0);
+  const std::vector<double> hover(4, p.hover_thrust_per_rotor_N());
+  Vec3 last = p.state().p_W_m;
+  int moves = 0;
+  Vec3 origin = p.origin_W_m();
+  for (int i = 0; i < 40000; ++i) {  // 40 s at 30 m/s: 1200 m, past 512 and 768 + 512
+    p.set_velocity(Vec3(30.0, 0.0, 0.0), Vec3::Zero());
+    p.set_rotor_commands(hover);
+    p.step();
+    const Vec3 x = p.state().p_W_m;
+    ASSERT_NEAR(x.x() - last.x(), 0.03, 1e-4) << "step " << i;
+    last = x;
+    if (p.origin_W_m() != origin) {
+      ++moves;
+      EXPECT_EQ(std::fmod(p.origin_W_m().x(), kOriginGrid_m), 0.0);
+      EXPECT_LE(std::abs(x.x() - p.origin_W_m().x()), 0.5 * kOriginGrid_m + 1.0);
+      origin = p.origin_W_m();
+    }
+  }
+  EXPECT_GE(moves, 2);
+  EXPECT_NEAR(last.x(), 1200.0, 0.5);
+}

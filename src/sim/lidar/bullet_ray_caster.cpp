@@ -151,8 +151,12 @@ BulletRayCaster::BulletRayCaster(const btCollisionWorld* world) : BulletRayCaste
 BulletRayCaster::BulletRayCaster(const btCollisionWorld* world, const Options& options)
     : world_(world), options_(options) {}
 
-void BulletRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
+void BulletRayCaster::cast(const Vec3& origin_world_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
                            double range_max_m, RayHits* out) {
+  // In the Bullet world's own frame (PhysicsWorld's floating origin).
+  const Vec3 origin_W_m = options_.frame_origin_W_m == nullptr || options_.frame_origin_W_m->isZero(0.0)
+                              ? origin_world_m
+                              : Vec3(origin_world_m - *options_.frame_origin_W_m);
   const size_t n = dirs_S.size();
   out->range_m.assign(n, std::numeric_limits<float>::infinity());
   out->object.assign(n, kNoHit);

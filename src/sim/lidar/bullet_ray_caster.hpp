@@ -35,6 +35,9 @@ class BulletRayCaster final : public RayCaster {
     bool use_gjk_convex_cast = false;
     // Objects the rays pass through (e.g. the vehicle's own body), or nullptr.
     const btCollisionObject* ignore = nullptr;
+    // The world's frame in `world` (PhysicsWorld::origin_W_m, which moves):
+    // rays are cast from origin_W_m - *frame_origin_W_m. nullptr: the world frame.
+    const Vec3* frame_origin_W_m = nullptr;
   };
 
   // `world` must outlive the caster. Each hit reports the object's user index

@@ -66,6 +66,11 @@ struct EmbreeLayer {
 
 struct EmbreeRayCaster::Impl {
   RTCDevice device = nullptr;
+  Vec3 origin_W_m = Vec3::Zero();  // the scene's frame: world minus this (the constructor's frame_origin_W_m)
+  Eigen::Isometry3d local(Eigen::Isometry3d X_W) const {
+    X_W.translation() -= origin_W_m;
+    return X_W;
+  }
   std::string last_error;
   // Static obstacles and the ground: built once, never modified.
   EmbreeLayer fixed;
@@ -131,12 +136,15 @@ struct EmbreeRayCaster::Impl {
     return g;
   }
 
-  void add_ground() {
+  void add_ground(const Vec3& centre_W_m) {
     RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
     auto* v = static_cast<float*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 4));
-    const float e = 1000.0f;
-    const float quad[12] = {-e, -e, 0, e, -e, 0, e, e, 0, -e, e, 0};
+    const double e = 1000.0;
+    const double cx = centre_W_m.x() - origin_W_m.x(), cy = centre_W_m.y() - origin_W_m.y(), z = -origin_W_m.z();
+    auto f = [](double a) { return static_cast<float>(a); };
+    const float quad[12] = {f(cx - e), f(cy - e), f(z), f(cx + e), f(cy - e), f(z),
+                            f(cx + e), f(cy + e), f(z), f(cx - e), f(cy + e), f(z)};
     std::copy(quad, quad + 12, v);
     auto* idx = static_cast<unsigned*>(
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), 1));
@@ -198,13 +206,13 @@ struct EmbreeRayCaster::Impl {
   // moving scene: work proportional to the moving geometry only.
   void place_moving(double t_s) {
     for (MovingMesh& mm : moving_meshes) {
-      write_vertices(pose_at(mm.pose_only, t_s), mm.vertices_S, mm.vertices_W);
+      write_vertices(local(pose_at(mm.pose_only, t_s)), mm.vertices_S, mm.vertices_W);
       rtcUpdateGeometryBuffer(mm.geom, RTC_BUFFER_TYPE_VERTEX, 0);
       rtcCommitGeometry(mm.geom);
     }
     if (moving.analytic_geom != RTC_INVALID_GEOMETRY_ID) {
       for (size_t i = 0; i < moving.analytic.size(); ++i) {
-        moving.analytic[i].t_W = pose_at(moving_analytic_pose[i], t_s).translation();
+        moving.analytic[i].t_W = pose_at(moving_analytic_pose[i], t_s).translation() - origin_W_m;
         embree_analytic::set_bounds(&moving.analytic[i]);
       }
       rtcCommitGeometry(rtcGetGeometry(moving.scene, moving.analytic_geom));
@@ -214,9 +222,10 @@ struct EmbreeRayCaster::Impl {
   }
 };
 
-EmbreeRayCaster::EmbreeRayCaster(const WorldGeometry& geometry, Mode mode)
+EmbreeRayCaster::EmbreeRayCaster(const WorldGeometry& geometry, Mode mode, const Vec3& frame_origin_W_m)
     : impl_(std::make_unique<Impl>()), mode_(mode) {
   Impl& m = *impl_;
+  m.origin_W_m = frame_origin_W_m;
   // One build thread: the scenes are tiny and the machine is shared.
   m.device = rtcNewDevice("threads=1");
   if (!m.device) throw std::runtime_error("EmbreeRayCaster: rtcNewDevice failed");
@@ -232,11 +241,11 @@ EmbreeRayCaster::EmbreeRayCaster(const WorldGeometry& geometry, Mode mode)
   }
   m.check("scene creation");
 
-  if (geometry.ground) m.add_ground();
+  if (geometry.ground) m.add_ground(geometry.ground_centre_W_m);
   for (size_t i = 0; i < geometry.obstacles.size(); ++i) {
     const Shape& s = geometry.obstacles[i];
     const bool moving = s.motion.moving();
-    m.add_obstacle(moving ? &m.moving : &m.fixed, s, moving ? pose_at(s, 0.0) : s.X_WS, static_cast<int>(i));
+    m.add_obstacle(moving ? &m.moving : &m.fixed, s, m.local(moving ? pose_at(s, 0.0) : s.X_WS), static_cast<int>(i));
   }
   m.add_analytic_geometry(&m.fixed);
   rtcCommitScene(m.fixed.scene);
@@ -405,9 +414,10 @@ void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::
   CastJob job;
   job.dirs_S = &dirs_S;
   job.R_WS = R_WS.cast<float>();
-  job.ox = static_cast<float>(origin_W_m.x());
-  job.oy = static_cast<float>(origin_W_m.y());
-  job.oz = static_cast<float>(origin_W_m.z());
+  const Vec3& o = impl_->origin_W_m;
+  job.ox = static_cast<float>(origin_W_m.x() - o.x());
+  job.oy = static_cast<float>(origin_W_m.y() - o.y());
+  job.oz = static_cast<float>(origin_W_m.z() - o.z());
   job.tfar = static_cast<float>(range_max_m);
   job.rays_per_column = static_cast<size_t>(rays_per_column_);
   job.out = out;

@@ -7,8 +7,8 @@
 //  - spheres and cylinders: one Embree user geometry whose intersect callback
 //    solves the ray-sphere / ray-cylinder (side + flat caps) equations in
 //    double precision in the shape frame (exact up to float output),
-//  - ground: one quad z = 0, |x|, |y| <= 1000 m (the top face of
-//    BulletStaticGeometry's ground box).
+//  - ground: one quad z = 0 within 1000 m of WorldGeometry::ground_centre_W_m
+//    in x and y (the top face of BulletStaticGeometry's ground box).
 //
 // Moving obstacles (Shape::motion.moving()) live in a second, dynamic scene
 // of the same representation, re-placed by set_time at their closed-form
@@ -37,7 +37,11 @@ class EmbreeRayCaster final : public RayCaster {
   };
 
   // Throws std::runtime_error if Embree fails to create the device or scene.
-  explicit EmbreeRayCaster(const WorldGeometry& geometry, Mode mode = Mode::kPacket16);
+  // frame_origin_W_m: the scene's float coordinates are the world's minus
+  // it (a mission far from the world origin passes its start's grid point,
+  // grid_origin_W_m, and keeps the precision it has near the origin).
+  explicit EmbreeRayCaster(const WorldGeometry& geometry, Mode mode = Mode::kPacket16,
+                           const Vec3& frame_origin_W_m = Vec3::Zero());
   ~EmbreeRayCaster() override;
   EmbreeRayCaster(const EmbreeRayCaster&) = delete;
   EmbreeRayCaster& operator=(const EmbreeRayCaster&) = delete;
