@@ -53,3 +53,24 @@ TEST(FloatingOrigin, S1NinetyKilometresFromTheOriginConventionalShouldStallAsNea
   EXPECT_TRUE(far.summary.oscillation);
   EXPECT_NEAR(far.summary.final_distance_m, near.summary.final_distance_m, 1.0);
 }
+
+// The flight of the issue: 19 km straight with the default limits (2 m/s,
+// 1 m/s^2), sensor off, 9,519 s planned. Before: timeout after 28,587 s,
+// 0.53 m from the goal (at x = 19 km a float moves in 2 mm steps). About
+// 45 s in Release; not run under the sanitizers (some 8 minutes there).
+TEST(FloatingOrigin, AStraight19KilometreFlightReachesItsGoal) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "a 9,500 s flight: Release builds only";
+#endif
+  const auto s = test::load("tests/app/scenarios/free_3d.yaml",
+                            {{"mission.waypoints", "[[19000, 0, 2]]"}, {"sensor.enabled", "false"},
+                             {"uav.v_max", "[2, 2, 2]"}, {"uav.a_max", "[1, 1, 1]"}, {"mission.goal_tolerance", "0.5"}});
+  app::RunOptions o;
+  o.keep_log = false;  // 950,000 rows otherwise
+  app::RunResult r;
+  ASSERT_TRUE(app::run_flight(s, o, &r).ok());
+  EXPECT_EQ(r.summary.status, app::RunStatus::kReachedGoal) << r.summary.final_distance_m << " m from the goal";
+  ASSERT_TRUE(r.summary.time_to_goal_s.has_value());
+  EXPECT_NEAR(*r.summary.time_to_goal_s, r.summary.planned_duration_s, 10.0);
+  EXPECT_LE(r.series.size(), app::BoundedSeries::kCapacity + 1);
+}
