@@ -221,6 +221,13 @@ struct CellJoiner {
     }
     for (int i = g.start[a]; i < g.start[a + 1]; ++i) {
       const float* pi = &g.pts[3 * static_cast<size_t>(i)];
+      // A point surely farther than tol from b's box is farther from all of b's points.
+      double pg2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double gk = std::max({0.0, static_cast<double>(bb[k]) - pi[k], static_cast<double>(pi[k]) - bb[3 + k]});
+        pg2 += gk * gk;
+      }
+      if (pg2 > far2) continue;
       for (int j = g.start[b]; j < g.start[b + 1]; ++j) {
         if (dist2_flann(pi, &g.pts[3 * static_cast<size_t>(j)]) < r2) {
           uf.unite_roots(ra, rb);
