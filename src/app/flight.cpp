@@ -115,6 +115,7 @@ class FlightLoop {
   planning::Replanner replanner_;  // mission.replan (never: only watches the waypoints)
   std::optional<RunMetrics> metrics_;
   BoundedSeries series_;
+  std::optional<sim::ClearanceIndex> clearance_;  // over world_
 
   std::vector<Vec3> reference_;
   std::vector<PerceivedObstacle> obstacles_;
@@ -161,6 +162,7 @@ Status FlightLoop::build_world() {
     return Status::Error(st.code, s_.path + ": uav.urdf: " + st.message);
   }
   world_ = s_.world();
+  clearance_.emplace(world_);
   sim::PhysicsConfig pc;
   pc.rate_hz = s_.sim.physics_rate_hz;
   physics_ = std::make_unique<sim::PhysicsWorld>(vehicle_, world_, pc);
@@ -335,7 +337,7 @@ void FlightLoop::log_tick(long k, double t, const VehicleState& x, const Traject
   row->p_W_m = x.p_W_m;
   row->v_W_mps = x.v_W_mps;
   row->rpy_rad = rpy_of(x.q_WB);
-  row->clearance_m = world_.obstacles.empty() ? -1.0 : sim::distance_to_obstacles_m(world_, x.p_W_m, t);
+  row->clearance_m = world_.obstacles.empty() ? -1.0 : clearance_->distance_m(x.p_W_m, t);
   MetricSample ms;
   ms.t_s = t;
   ms.p_W_m = x.p_W_m;

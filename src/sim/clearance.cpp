@@ -119,4 +119,57 @@ double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, do
   return best;
 }
 
+namespace {
+double bounding_radius_m(const Shape& s) {
+  switch (s.kind) {
+    case Shape::Kind::kBox: return (0.5 * s.box_size_m).norm();
+    case Shape::Kind::kCylinder: return std::hypot(s.radius_m, 0.5 * s.height_m);
+    case Shape::Kind::kSphere: return s.radius_m;
+    case Shape::Kind::kMesh: break;
+  }
+  double r2 = 0.0;
+  for (const auto& v : s.mesh.vertices_m) r2 = std::max(r2, v.cast<double>().squaredNorm());
+  return std::sqrt(r2);
+}
+}  // namespace
+
+ClearanceIndex::ClearanceIndex(const WorldGeometry& world) : world_(&world) {
+  radius_m_.reserve(world.obstacles.size());
+  for (const Shape& s : world.obstacles) radius_m_.push_back(bounding_radius_m(s));
+}
+
+double ClearanceIndex::distance_m(const Vec3& p_W_m, double t_s, int* index) {
+  const std::vector<Shape>& shapes = world_->obstacles;
+  const int n = static_cast<int>(shapes.size());
+  double bound = std::numeric_limits<double>::infinity();
+  double d_last = 0.0;
+  if (last_ >= 0 && last_ < n) {
+    d_last = distance_to_shape_m(shapes[static_cast<size_t>(last_)], p_W_m, t_s);
+    bound = d_last;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  int best_i = -1;
+  for (int i = 0; i < n; ++i) {
+    const Shape& s = shapes[static_cast<size_t>(i)];
+    double d;
+    if (i == last_) {
+      d = d_last;
+    } else {
+      // |p - c| - r <= the distance (also inside, where it is negative);
+      // a margin of 1e-9 relative covers the rounding of the bound.
+      const double lower = (p_W_m - pose_at(s, t_s).translation()).norm() - radius_m_[static_cast<size_t>(i)];
+      if (lower > bound + 1e-9 * (1.0 + std::abs(bound))) continue;
+      d = distance_to_shape_m(s, p_W_m, t_s);
+    }
+    if (d < best) {
+      best = d;
+      best_i = i;
+    }
+    bound = std::min(bound, d);
+  }
+  last_ = best_i;
+  if (index) *index = best_i;
+  return best;
+}
+
 }  // namespace apfsim::sim

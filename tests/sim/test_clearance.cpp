@@ -1,6 +1,11 @@
 #include "sim/clearance.hpp"
 
+#include "../lidar/test_worlds.hpp"
+
 #include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
 
 using namespace apfsim;
 
@@ -95,4 +100,40 @@ TEST(Clearance, MovingObstaclesAreMeasuredAtTheirPoseAtTheGivenTime) {
   // Static shapes: the time changes nothing, bit for bit.
   EXPECT_EQ(sim::distance_to_shape_m(w.obstacles[0], Vec3(3, -2, 5), 123.0),
             sim::distance_to_shape_m(w.obstacles[0], Vec3(3, -2, 5)));
+}
+
+// The run loop's ClearanceIndex against the plain minimum it prunes: the same
+// value and index, bit for bit, along seeded random walks (the previous
+// nearest shape first) and jumps, in mixed worlds (boxes, cylinders, spheres,
+// rotated shapes, a torus mesh) and with moving obstacles.
+TEST(Clearance, SeededSweepTheIndexGivesThePlainMinimumBitForBit) {
+  std::vector<WorldGeometry> worlds = {apfsim::testing::mixed_world(7), apfsim::testing::mixed_world(11, 32), apfsim::testing::mixed_world(3, 4)};
+  WorldGeometry moving = apfsim::testing::mixed_world(5, 12);
+  for (size_t i = 0; i < moving.obstacles.size(); i += 3) {
+    moving.obstacles[i].motion.kind = ObstacleMotion::Kind::kVelocity;
+    moving.obstacles[i].motion.velocity_W_mps = Vec3(1.0, -0.5, 0.0);
+  }
+  worlds.push_back(moving);
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  long computed = 0;
+  for (const WorldGeometry& w : worlds) {
+    sim::ClearanceIndex index(w);
+    Vec3 p(0, 0, 2);
+    for (int k = 0; k < 3000; ++k) {
+      p = k % 500 == 0 ? Vec3(30 * U(rng), 30 * U(rng), 4 + 3 * U(rng)) : Vec3(p + 0.3 * Vec3(U(rng), U(rng), U(rng)));
+      const double t = 0.01 * k;
+      int a = -5, b = -5;
+      const double da = sim::distance_to_obstacles_m(w, p, t, &a);
+      const double db = index.distance_m(p, t, &b);
+      ASSERT_EQ(da, db) << "query " << k << " at " << p.transpose();
+      ASSERT_EQ(a, b) << "query " << k;
+      ++computed;
+    }
+  }
+  EXPECT_EQ(computed, 12000);
+  sim::ClearanceIndex none(WorldGeometry{});
+  int i = 3;
+  EXPECT_EQ(none.distance_m(Vec3(1, 2, 3), 0.0, &i), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(i, -1);
 }
