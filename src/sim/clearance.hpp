@@ -34,7 +34,9 @@ double distance_to_obstacles_m(const WorldGeometry& world, const Vec3& p_W_m, in
 // skipped shape is surely farther than the minimum.
 class ClearanceIndex {
  public:
+  // world must outlive the index (it keeps a pointer; a temporary is refused).
   explicit ClearanceIndex(const WorldGeometry& world);
+  explicit ClearanceIndex(WorldGeometry&&) = delete;
   double distance_m(const Vec3& p_W_m, double t_s, int* index = nullptr);
 
  private:

@@ -132,7 +132,8 @@ TEST(Clearance, SeededSweepTheIndexGivesThePlainMinimumBitForBit) {
     }
   }
   EXPECT_EQ(computed, 12000);
-  sim::ClearanceIndex none(WorldGeometry{});
+  const WorldGeometry empty;  // the index keeps a pointer: the world must outlive it
+  sim::ClearanceIndex none(empty);
   int i = 3;
   EXPECT_EQ(none.distance_m(Vec3(1, 2, 3), 0.0, &i), std::numeric_limits<double>::infinity());
   EXPECT_EQ(i, -1);
