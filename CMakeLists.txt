@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(apfsim VERSION 0.1.0 LANGUAGES C CXX)
+project(apfsim VERSION 0.1.0 LANGUAGES C CXX ASM)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,6 +16,9 @@ option(APFSIM_FUZZ "Build the libFuzzer target fuzz_scenario (clang only; run to
 # fuzz builds: an instrumented extension needs the sanitizer runtime
 # preloaded into the interpreter.
 option(APFSIM_PYTHON "Build the Python module (build/python/apfsim)" ON)
+# The replay pages (`apfsim view`, src/viewer): needs node and node_modules/
+# (tools/setup.sh runs npm ci). OFF builds apfsim without them.
+option(APFSIM_VIEWER "Build the browser replay viewer (apfsim view)" OFF)
 set(APFSIM_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built for and tested with")
 if(APFSIM_SANITIZE OR APFSIM_FUZZ)
   set(APFSIM_PYTHON OFF)
@@ -34,13 +37,14 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 # Layers, arrows pointing one way:
-#   core <- planning, control, perception, sim, render <- scenario <- app <- python
+#   core <- planning, control, perception, sim, render <- viewer, scenario <- app <- python
 add_subdirectory(src/core)
 add_subdirectory(src/planning)
 add_subdirectory(src/control)
 add_subdirectory(src/perception)
 add_subdirectory(src/sim)
 add_subdirectory(src/render)
+add_subdirectory(src/viewer)
 add_subdirectory(src/scenario)
 add_subdirectory(src/app)
 if(APFSIM_PYTHON)

@@ -3,7 +3,7 @@
 include(GoogleTest)
 # support/: helpers shared by the test folders (scratch directories).
 include_directories(${CMAKE_CURRENT_SOURCE_DIR})
-foreach(layer core planning control lidar perception sim render scenario app)
+foreach(layer core planning control lidar perception sim render viewer scenario app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     add_subdirectory(${layer})
   endif()

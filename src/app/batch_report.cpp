@@ -2,9 +2,11 @@
 #include "app/batch.hpp"
 
 #include "app/files.hpp"
+#include "app/replay.hpp"
 #include "app/report.hpp"
 #include "app/summary_json.hpp"
 #include "render/bar_plot.hpp"
+#include "viewer/replay_page.hpp"
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -276,6 +278,8 @@ bool write_batch_reports(const std::string& dir, const std::vector<BatchRow>& ro
     *error = dir + "/report.png: rename failed: " + ec.message();
     return false;
   }
+  // report.html: the table in the browser, linking to the replays there are.
+  if (viewer::viewer_available() && write_batch_page(dir, error) != 0) return false;
   return true;
 }
 

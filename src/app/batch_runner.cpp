@@ -5,7 +5,9 @@
 #include "app/files.hpp"
 #include "app/log_file.hpp"
 #include "app/report.hpp"
+#include "app/replay.hpp"
 #include "render/bar_plot.hpp"
+#include "viewer/replay_page.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -291,6 +293,7 @@ bool BatchRun::run_job(size_t i) {
     if (o_.render) l.lock();
     ok = write_run_outputs(dir, s, result, render, &e, std::max(1, stride));
   }
+  if (ok && o_.render && viewer::viewer_available()) ok = write_replay(dir, &e) == 0;
   BatchRow r;
   if (ok) ok = read_run_row(o_.out_dir, job.run_dir, &r, &e);
   if (!ok) {

@@ -39,6 +39,7 @@ int run_apfsim(const std::vector<std::string>& args, const std::string& version)
   add_compare_verb(cli);
   add_scan_verb(cli);
   add_render_verb(cli);
+  add_view_verb(cli);
   add_generate_verb(cli);
   add_batch_verb(cli);
   add_reproduce_verb(cli);

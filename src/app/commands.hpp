@@ -1,4 +1,4 @@
-// The apfsim command line: its verbs (plan, run, compare, scan, render,
+// The apfsim command line: its verbs (plan, run, compare, scan, render, view,
 // generate, batch, reproduce, schema, merge), parsed with CLI11.
 #pragma once
 

@@ -4,7 +4,9 @@
 #include "app/files.hpp"
 #include "app/flight.hpp"
 #include "app/output_json.hpp"
+#include "app/replay.hpp"
 #include "app/run_dir.hpp"
+#include "viewer/replay_page.hpp"
 
 #include <fmt/format.h>
 
@@ -115,7 +117,7 @@ struct CompareArgs {
   std::string scenario;
   std::vector<scenario::Override> overrides;
   std::optional<std::string> out;
-  bool no_render = false;
+  bool save_clouds = false, no_render = false;
   RenderOptions render;
   std::optional<LogRate> log_rate;
 };
@@ -136,8 +138,8 @@ int cmd_compare(const Verb& v, const CompareArgs& a) {
     return 1;
   }
   RunSummary js_mod, js_conv;
-  if (int rc = run_one(s, Method::kModified, dir + "/modified", false, render, &js_mod, {}, stride); rc != 0) return rc;
-  if (int rc = run_one(s, Method::kConventional, dir + "/conventional", false, render, &js_conv, {}, stride); rc != 0) {
+  if (int rc = run_one(s, Method::kModified, dir + "/modified", a.save_clouds, render, &js_mod, {}, stride); rc != 0) return rc;
+  if (int rc = run_one(s, Method::kConventional, dir + "/conventional", a.save_clouds, render, &js_conv, {}, stride); rc != 0) {
     return rc;
   }
   if (!write_file_atomic(dir + "/compare.json", dump_json(compare_to_json(s.name, js_mod, js_conv)), &err)) {
@@ -147,6 +149,12 @@ int cmd_compare(const Verb& v, const CompareArgs& a) {
   if (render.enabled && !write_compare_image(dir, s, render, &err)) {
     std::cerr << "apfsim compare: " << err << "\n";
     return 1;
+  }
+  if (render.enabled && viewer::viewer_available()) {
+    if (int rc = write_replay(dir, &err); rc != 0) {
+      std::cerr << err << "\n";
+      return 1;
+    }
   }
   fmt::print("compare {} -> {}/compare.json\n", s.name, dir);
   return 0;
@@ -173,7 +181,7 @@ void add_scenario_argument(Verb& v, std::string* out) { v.argument("SCENARIO", "
 
 // The images of run and compare: --no-render, --image-size, --camera.
 void add_image_options(Verb& v, bool* no_render, RenderOptions* r) {
-  v.flag("no-render", "skip the PNG images", no_render);
+  v.flag("no-render", "skip the PNG images, last_scan.pcd and replay.html", no_render);
   add_image_size_option(v, r);
   add_camera_option(v, r);
 }
@@ -228,6 +236,8 @@ void add_compare_verb(CommandLine& cli) {
   v.option({"out", "DIR", "runs/<name>-compare", "output directory"}, DefaultIs::kDescribed,
            [a](const std::string& text) { a->out = text; });
   add_set_option(v, &a->overrides);
+  v.flag("save-clouds", "write every LiDAR scan as DIR/modified/clouds/ and DIR/conventional/clouds/scan_NNNNN.pcd",
+         &a->save_clouds);
   add_image_options(v, &a->no_render, &a->render);
   add_log_rate_option(v, LogRateUse::kStride, &a->log_rate);
   v.on_run([&v, a] { return cmd_compare(v, *a); });

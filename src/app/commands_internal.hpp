@@ -30,6 +30,7 @@ void add_reproduce_verb(CommandLine& cli);
 void add_schema_verb(CommandLine& cli);
 void add_methods_verb(CommandLine& cli);
 void add_merge_verb(CommandLine& cli);
+void add_view_verb(CommandLine& cli);
 
 // ---- options several verbs take
 

@@ -2,11 +2,15 @@
 
 #include "app/summary_json.hpp"
 
+#include "app/run_dir_read.hpp"
+
 #include "app/files.hpp"
 #include "app/moving_view.hpp"
 #include "app/run_series.hpp"
 #include "render/plot.hpp"
 #include "render/scene.hpp"
+#include "sim/lidar/pcd_reader.hpp"
+#include "sim/lidar/pcd_writer.hpp"
 #include "sim/vehicle_model.hpp"
 
 #include <fmt/format.h>
@@ -31,75 +35,6 @@ struct Plans {
   std::vector<Vec3> first;
   std::vector<std::vector<Vec3>> later;
 };
-
-bool read_series(const std::string& path, RunSeries* out, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": not found or unreadable";
-    return false;
-  }
-  std::string line;
-  if (!std::getline(in, line)) {
-    *error = path + ": empty log";
-    return false;
-  }
-  std::map<std::string, int> col;
-  {
-    std::stringstream ss(line);
-    std::string name;
-    int i = 0;
-    while (std::getline(ss, name, ',')) col[name] = i++;
-  }
-  const char* needed[] = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad",
-                          "f_t_x", "f_t_y", "f_t_z", "f_t_norm", "apf_active"};
-  for (const char* n : needed) {
-    if (!col.count(n)) {
-      *error = path + ": header has no column '" + n + "'";
-      return false;
-    }
-  }
-  std::vector<double> v;
-  int lineno = 1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    v.clear();
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
-    if (v.size() < col.size()) {
-      *error = path + ": line " + std::to_string(lineno) + " has " + std::to_string(v.size()) + " columns, expected " +
-               std::to_string(col.size());
-      return false;
-    }
-    auto at = [&](const char* n) { return v[static_cast<size_t>(col[n])]; };
-    out->t_s.push_back(at("t_s"));
-    out->p_W_m.emplace_back(at("x_m"), at("y_m"), at("z_m"));
-    out->rpy_rad.emplace_back(at("roll_rad"), at("pitch_rad"), at("yaw_rad"));
-    out->f_t.emplace_back(at("f_t_x"), at("f_t_y"), at("f_t_z"));
-    out->f_t_norm.push_back(at("f_t_norm"));
-    out->active.push_back(at("apf_active") != 0 ? 1 : 0);
-  }
-  return true;
-}
-
-// The method and status of a run's summary.json, read once ("?" for what
-// cannot be read or is absent).
-struct RunLabel {
-  std::string method = "?", status = "?";
-};
-RunLabel read_run_label(const std::string& summary_path) {
-  RunLabel r;
-  Json j;
-  if (read_json_file(summary_path, &j) != JsonRead::kOk || !j.is_object()) return r;
-  auto field = [&](const char* key, std::string* out) {
-    const auto it = j.find(key);
-    if (it != j.end() && it->is_string()) *out = it->get<std::string>();
-  };
-  field("method", &r.method);
-  field("status", &r.status);
-  return r;
-}
 
 std::vector<Vec2> xy_of(const std::vector<Vec3>& pts) {
   std::vector<Vec2> r;
@@ -254,43 +189,6 @@ bool draw_run_images(const std::string& dir, const scenario::Scenario& s, const 
              error);
 }
 
-std::vector<Vec3> planned_points(const scenario::Scenario& s) {
-  planning::Trajectory traj;
-  std::vector<Vec3> pts;
-  if (!plan_scenario(s, &traj).ok()) return pts;
-  for (const auto& p : traj.sample_uniform(10.0)) pts.push_back(p.p_W_m);
-  return pts;
-}
-
-// plans.csv (plans_csv's format) into one point list per re-plan; a run
-// without the file re-planned never (true, nothing read).
-bool read_plans(const std::string& path, std::vector<std::vector<Vec3>>* out, std::string* error) {
-  out->clear();
-  std::ifstream in(path);
-  if (!in) return true;
-  std::string line;
-  std::getline(in, line);
-  if (line != "plan,t_start_s,t_s,x_m,y_m,z_m") {
-    *error = path + ": the header is not plan,t_start_s,t_s,x_m,y_m,z_m";
-    return false;
-  }
-  int lineno = 1, last_plan = -1;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty()) continue;
-    int plan = 0;
-    double t0 = 0, t = 0, x = 0, y = 0, z = 0;
-    if (std::sscanf(line.c_str(), "%d,%lf,%lf,%lf,%lf,%lf", &plan, &t0, &t, &x, &y, &z) != 6) {
-      *error = path + ":" + std::to_string(lineno) + ": expected 6 numbers";
-      return false;
-    }
-    if (plan != last_plan) out->emplace_back();
-    last_plan = plan;
-    out->back().push_back(Vec3(x, y, z));
-  }
-  return true;
-}
-
 }  // namespace
 
 int log_stride_for(double rate_hz, double control_rate_hz, std::string* error) {
@@ -323,6 +221,19 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
   }
   if (s.sensor.enabled && !write_file_atomic(dir + "/tracks.csv", tracks_csv(r.track_log), error)) return false;
   if (!r.replans.empty() && !write_file_atomic(dir + "/plans.csv", plans_csv(r.replans), error)) return false;
+  if (render.enabled && !r.last_cloud.empty()) {
+    // The last scan, for `apfsim render` (scene.png) and the replay page.
+    if (Status st = sim::write_pcd(dir + "/last_scan.pcd.tmp", r.last_cloud); !st.ok()) {
+      *error = dir + "/last_scan.pcd: " + st.message;
+      return false;
+    }
+    std::error_code ec;
+    fs::rename(dir + "/last_scan.pcd.tmp", dir + "/last_scan.pcd", ec);
+    if (ec) {
+      *error = dir + "/last_scan.pcd: rename failed: " + ec.message();
+      return false;
+    }
+  }
   if (render.enabled) {
     Plans plans;
     plans.first = r.planned_path_W_m;
@@ -394,7 +305,14 @@ int rerender_run(const std::string& dir, const RenderOptions& render, std::strin
     const RunLabel label = read_run_label(run + "/summary.json");
     Plans plans{planned_points(s), {}};
     if (!read_plans(run + "/plans.csv", &plans.later, error)) return 2;
-    if (!draw_run_images(run, s, label.method, label.status, series, plans, {}, render, error)) {
+    std::vector<Eigen::Vector3f> cloud;  // the last scan, written with the images
+    if (fs::exists(run + "/last_scan.pcd")) {
+      if (Status st = sim::read_pcd(run + "/last_scan.pcd", &cloud); !st.ok()) {
+        *error = st.message;
+        return 2;
+      }
+    }
+    if (!draw_run_images(run, s, label.method, label.status, series, plans, cloud, render, error)) {
       return 1;
     }
     fmt::print("rendered {}: scene.png, xy.png, forces.png\n", run);

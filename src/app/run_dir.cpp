@@ -2,6 +2,8 @@
 
 #include "app/files.hpp"
 #include "app/log_file.hpp"
+#include "app/replay.hpp"
+#include "viewer/replay_page.hpp"
 #include "sim/lidar/pcd_writer.hpp"
 
 #include <fmt/format.h>
@@ -42,6 +44,14 @@ int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::str
   if (!write_run_outputs(dir, s, *result, o.render, &err, o.log_stride)) {
     *error = "apfsim: " + err;
     return 1;
+  }
+  // The replay page is drawn from the directory just written, as `apfsim
+  // view DIR` draws it; it comes after summary.json, like compare.png.
+  if (o.render.enabled && viewer::viewer_available()) {
+    if (int rc = write_replay(dir, &err); rc != 0) {
+      *error = err;
+      return 1;
+    }
   }
   return 0;
 }

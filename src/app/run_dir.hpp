@@ -14,7 +14,7 @@ namespace apfsim::app {
 
 struct RunDirOptions {
   bool save_clouds = false;  // every scan as DIR/clouds/scan_NNNNN.pcd
-  RenderOptions render;
+  RenderOptions render;     // enabled: the images, last_scan.pcd and replay.html
   int log_stride = 1;        // log.csv keeps every n-th control tick (report.hpp)
 };
 

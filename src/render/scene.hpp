@@ -44,6 +44,10 @@ struct SceneRenderOptions {
   bool draw_axes = true;   // x (red), y (green), z (blue) arrows at the world origin
 };
 
+// The colour an obstacle gets by its shape kind when SceneSpec gives none
+// (scene.png; the replay page uses the same).
+Rgba default_obstacle_color(Shape::Kind kind);
+
 // World AABB of obstacles, line points and vehicle poses (vehicle padded by
 // its mesh extent); points are included only when include_points is set.
 // False when the scene has none of these.

@@ -4,8 +4,7 @@
 #include <string>
 #include <utility>
 
-namespace apfsim::render::detail {
-namespace {
+namespace apfsim::render {
 
 Rgba default_obstacle_color(Shape::Kind k) {
   switch (k) {
@@ -17,7 +16,9 @@ Rgba default_obstacle_color(Shape::Kind k) {
   return Rgba{0.7f, 0.7f, 0.7f, 1.f};
 }
 
-}  // namespace
+}  // namespace apfsim::render
+
+namespace apfsim::render::detail {
 
 Status build_scene_geometry(const SceneSpec& spec, bool with_edges, SceneGeometry* out) {
   const TessellationOptions topt;

@@ -8,6 +8,7 @@ add_library(apfsim_lidar STATIC
   embree_ray_caster.cpp
   embree_analytic.cpp
   lidar.cpp
+  pcd_reader.cpp
   pcd_writer.cpp)
 target_link_libraries(apfsim_lidar PUBLIC apfsim_sim_geometry PRIVATE PkgConfig::BULLET embree)
 target_compile_options(apfsim_lidar PRIVATE ${APFSIM_WARNINGS})

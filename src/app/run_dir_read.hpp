@@ -1,0 +1,34 @@
+// Reading back what a run directory holds (report.hpp writes it): the
+// logged series, the summary's label, the plans. `apfsim render` and
+// `apfsim view` (replay.hpp) draw from these, never from the flight.
+#pragma once
+
+#include "app/run_series.hpp"
+#include "scenario/scenario.hpp"
+
+#include <string>
+#include <vector>
+
+namespace apfsim::app {
+
+// log.csv's columns the images and the replay need. With min_dt_s > 0 a
+// row is kept only when it is at least min_dt_s (less 1 µs) after the last
+// kept one; the first and the last row are always kept.
+bool read_series(const std::string& path, RunSeries* out, std::string* error, double min_dt_s = 0.0);
+
+// The method and status of a run's summary.json, read once ("?" for what
+// cannot be read or is absent).
+struct RunLabel {
+  std::string method = "?", status = "?";
+};
+RunLabel read_run_label(const std::string& summary_path);
+
+// The scenario's first plan (TOPP-RA), sampled at 10 Hz; empty if it
+// cannot be planned.
+std::vector<Vec3> planned_points(const scenario::Scenario& s);
+
+// plans.csv (flight_io.hpp plans_csv's format) into one point list per
+// re-plan; a run without the file re-planned never (true, nothing read).
+bool read_plans(const std::string& path, std::vector<std::vector<Vec3>>* out, std::string* error);
+
+}  // namespace apfsim::app
