@@ -18,7 +18,7 @@ option(APFSIM_FUZZ "Build the libFuzzer target fuzz_scenario (clang only; run to
 option(APFSIM_PYTHON "Build the Python module (build/python/apfsim)" ON)
 # The replay pages (`apfsim view`, src/viewer): needs node and node_modules/
 # (tools/setup.sh runs npm ci). OFF builds apfsim without them.
-option(APFSIM_VIEWER "Build the browser replay viewer (apfsim view)" OFF)
+option(APFSIM_VIEWER "Build the browser replay viewer (apfsim view)" ON)
 set(APFSIM_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The interpreter the Python module is built for and tested with")
 if(APFSIM_SANITIZE OR APFSIM_FUZZ)
   set(APFSIM_PYTHON OFF)

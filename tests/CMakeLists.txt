@@ -24,3 +24,13 @@ if(NOT APFSIM_SANITIZE)
   set_tests_properties(Slurm.JobArrayOfTheReadmeMergesToTheUnshardedReport PROPERTIES
                        LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
+
+# The replay pages in headless Chromium (tests/browser/run.sh): skipped
+# where Chromium or node_modules/ is missing; not in the sanitizer build
+# (it checks the pages, which the sanitized binary writes the same).
+if(APFSIM_VIEWER AND NOT APFSIM_SANITIZE)
+  add_test(NAME Browser.ReplayPagesInHeadlessChromium
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(Browser.ReplayPagesInHeadlessChromium PROPERTIES
+                       LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

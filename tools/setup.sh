@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs every Debian package apfsim needs to build, test and run.
+# Installs every Debian package apfsim needs to build, test and run, then
+# the npm packages of package-lock.json into node_modules/ (three.js and
+# esbuild for the replay page, puppeteer-core for its browser test).
 # Idempotent: packages already installed are skipped; nothing is downloaded
 # when everything is present.
 set -euo pipefail
@@ -25,6 +27,7 @@ PACKAGES=(
   python3 python3-dev pybind11-dev  # src/python: the apfsim module, for Debian's /usr/bin/python3
   python3-numpy python3-pytest      # the module's arrays; tests/python
   python3-matplotlib       # examples/python: figures
+  chromium                 # tests/browser: the replay page in headless Chromium
   libgtest-dev libgmock-dev
   libbenchmark-dev
 )
@@ -36,15 +39,34 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
+# Node.js and npm: the machine's own when it has them (this project's
+# machines ship Node 20 with npm); otherwise Debian's nodejs and npm.
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  missing+=(nodejs npm)
 fi
 
-echo "setup: installing ${missing[*]}"
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
-echo "setup: done"
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+else
+  echo "setup: installing ${missing[*]}"
+  SUDO=""
+  if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  echo "setup: done"
+fi
+
+# npm ci when node_modules/ was not installed from this package-lock.json
+# (a stamp of the lock's sha256 is kept in node_modules/). With
+# PUPPETEER_SKIP_DOWNLOAD the test drives Debian's /usr/bin/chromium, never
+# a downloaded browser.
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+lock_sum="$(sha256sum package-lock.json | cut -d' ' -f1)"
+if [ "$(cat node_modules/.apfsim-lock.sha256 2>/dev/null)" != "$lock_sum" ]; then
+  echo "setup: npm ci (package-lock.json)"
+  PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error
+  echo "$lock_sum" > node_modules/.apfsim-lock.sha256
+else
+  echo "setup: node_modules/ is package-lock.json's"
+fi

@@ -83,7 +83,7 @@ std::map<long, std::string> saved_scans(const std::string& dir) {
   for (const auto& e : fs::directory_iterator(dir + "/clouds", ec)) {
     const std::string name = e.path().filename().string();
     long k = -1;
-    if (name.size() == 15 && std::sscanf(name.c_str(), "scan_%5ld.pcd", &k) == 1 && k >= 0) scans[k] = e.path().string();
+    if (name.size() == 14 && std::sscanf(name.c_str(), "scan_%5ld.pcd", &k) == 1 && k >= 0) scans[k] = e.path().string();
   }
   return scans;
 }

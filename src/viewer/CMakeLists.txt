@@ -14,9 +14,10 @@ target_compile_options(apfsim_viewer PRIVATE ${APFSIM_WARNINGS})
 if(APFSIM_VIEWER)
   set(web ${CMAKE_CURRENT_SOURCE_DIR}/web)
   set(modules ${PROJECT_SOURCE_DIR}/node_modules)
-  find_program(APFSIM_NODE node)
-  if(NOT APFSIM_NODE OR NOT EXISTS ${modules}/esbuild/bin/esbuild OR NOT EXISTS ${modules}/three/package.json)
-    message(FATAL_ERROR "apfsim_viewer: needs node and node_modules/ with three and esbuild: run tools/setup.sh "
+  # esbuild's own executable (npm's install step makes it the native binary).
+  set(esbuild ${modules}/.bin/esbuild)
+  if(NOT EXISTS ${esbuild} OR NOT EXISTS ${modules}/three/package.json)
+    message(FATAL_ERROR "apfsim_viewer: needs node_modules/ with three and esbuild: run tools/setup.sh "
                         "(it runs npm ci), or configure with -DAPFSIM_VIEWER=OFF for a build without `apfsim view`")
   endif()
   file(GLOB web_js CONFIGURE_DEPENDS ${web}/*.js)
@@ -24,7 +25,7 @@ if(APFSIM_VIEWER)
   set(bundles ${out}/replay.bundle.js ${out}/report.bundle.js)
   add_custom_command(
     OUTPUT ${bundles}
-    COMMAND ${APFSIM_NODE} ${modules}/esbuild/bin/esbuild ${web}/replay.js ${web}/report.js --bundle --minify
+    COMMAND ${esbuild} ${web}/replay.js ${web}/report.js --bundle --minify
             --format=iife --target=es2020 --legal-comments=eof --log-level=warning --outdir=${out}
             "--entry-names=[name].bundle"
     COMMAND ${CMAKE_COMMAND} "-DFILES=${out}/replay.bundle.js|${out}/report.bundle.js" -P

@@ -21,8 +21,10 @@ std::string base64_of(const std::vector<T>& values) {
   return base64(std::string_view(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T)));
 }
 
-// Text for an HTML <script type="application/json"> element: "</" becomes
-// "<\/" (the same JSON string), so no "</script>" can end the element early.
+// Text for an HTML <script type="application/json"> element: every "<"
+// becomes "\u003c" (the same JSON string; "<" only occurs inside strings).
+// "</" alone is not enough: "<!--" then "<script" in a string would put the
+// HTML parser where the element's own "</script>" no longer ends it.
 std::string json_for_script(std::string json);
 
 // &, <, >, " as entities, for the page title.

@@ -15,7 +15,7 @@
 
 namespace apfsim::viewer {
 
-using Json = nlohmann::json;
+using Json = nlohmann::ordered_json;
 
 namespace {
 

@@ -92,6 +92,28 @@ TEST(View, ARunWritesItsReplayAndViewWritesTheSamePageAgain) {
   EXPECT_EQ(j["runs"][0]["clouds"]["scans"].size(), 1u);
 }
 
+TEST(View, SavedCloudsAreTheScansAtTwoHertzSubsampled) {
+  if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
+  const std::string d = fresh_dir("free_clouds");
+  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
+                              " --no-render --save-clouds");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(d + "/replay.html"));
+  ASSERT_EQ(run_cli("view " + d).code, 0);
+  const Json j = page_data(d + "/replay.html");
+  ASSERT_TRUE(j.is_object());
+  const Json& clouds = j["runs"][0]["clouds"];
+  EXPECT_EQ(clouds["source"], "saved");
+  std::size_t saved = 0;
+  for (const auto& e : fs::directory_iterator(d + "/clouds")) saved += e.path().extension() == ".pcd";
+  ASSERT_GT(saved, 10u);
+  // 10 Hz scans at 2 Hz: scan 0, 5, 10, ..., at 0.0, 0.5, 1.0 s.
+  ASSERT_EQ(clouds["scans"].size(), (saved + 4) / 5);
+  for (std::size_t i = 0; i < clouds["scans"].size(); ++i) {
+    EXPECT_NEAR(clouds["scans"][i]["t_s"].get<double>(), 0.5 * static_cast<double>(i), 1e-12);
+  }
+}
+
 TEST(View, NoRenderWritesNoReplayNorLastScan) {
   const std::string d = fresh_dir("free_norender");
   const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +

@@ -37,9 +37,9 @@ TEST(Base64, FloatsDecodeBitForBit) {
 }
 
 TEST(JsonForScript, NoClosingTagSurvivesAndTheJsonValueIsUnchanged) {
-  const nlohmann::json j = {{"source", "</script><script>alert(1)</script>"}, {"x", "a</b"}};
+  const nlohmann::json j = {{"source", "</script><script>alert(1)</script>"}, {"x", "a</b"}, {"m", "<!-- <script>"}};
   const std::string text = json_for_script(j.dump());
-  EXPECT_EQ(text.find("</"), std::string::npos);
+  EXPECT_EQ(text.find('<'), std::string::npos);
   EXPECT_EQ(nlohmann::json::parse(text), j);
 }
 

@@ -201,3 +201,55 @@ TEST(ReportPage, TheTableRowsAndTheirReplayLinksAreInTheData) {
 
 }  // namespace
 }  // namespace apfsim::viewer
+
+namespace apfsim::viewer {
+namespace {
+
+// The page budget's worst case for a 100 s compare: both runs with every
+// row the page keeps (20 Hz) and every cloud point it allows (the per-page
+// point cap, split between the runs), in S1's world.
+TEST(ReplayPage, AHundredSecondCompareAtEveryBudgetCapFitsInFiveMegabytes) {
+  if (!viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
+  ReplayDoc doc;
+  doc.kind = "compare";
+  doc.waypoints_W_m = {Vec3(0, 0, 2), Vec3(40, 0, 2)};
+  doc.world.obstacles.push_back(box_at(Vec3(19.5, 0, 4), Vec3(1, 20, 8)));
+  const std::size_t rows = static_cast<std::size_t>(100.0 * kReplayRate_hz) + 1;
+  const std::size_t scans = static_cast<std::size_t>(100.0 * kCloudRate_hz);
+  const std::size_t per_scan = std::min(kCloudPointsPerScan, kCloudPointsPerPage / 2 / scans);
+  for (const char* name : {"modified", "conventional"}) {
+    ReplayRun r = one_row_run(Vec3(0, 0, 2));
+    r.name = name;
+    r.log = ReplayLog{};
+    r.log.rate_hz = kReplayRate_hz;
+    for (std::size_t i = 0; i < rows; ++i) {
+      const double t = static_cast<double>(i) / kReplayRate_hz;
+      r.log.t_s.push_back(t);
+      r.log.p_W_m.emplace_back(0.4 * t, std::sin(t), 2.0 + 0.01 * t);
+      r.log.rpy_rad.emplace_back(0.01 * std::sin(t), 0.02 * std::cos(t), 0.3 * t);
+      r.log.f_t.emplace_back(std::sin(3 * t), std::cos(3 * t), 0.0);
+      r.log.f_t_norm.push_back(1.0);
+      r.log.apf_active.push_back(i % 7 == 0);
+    }
+    r.clouds.source = "saved";
+    for (std::size_t k = 0; k < scans; ++k) {
+      ReplayScan s;
+      s.t_s = static_cast<double>(k) / kCloudRate_hz;
+      s.o_W_m = Vec3(0.2 * s.t_s, 0, 2);
+      for (std::size_t i = 0; i < per_scan; ++i) {
+        const double a = 0.01 * static_cast<double>(i);
+        s.points_W_m.emplace_back(static_cast<float>(19.0 + std::cos(a)), static_cast<float>(10.0 * std::sin(a)),
+                                  static_cast<float>(0.5 + 0.001 * static_cast<double>(i)));
+      }
+      r.clouds.scans.push_back(std::move(s));
+    }
+    doc.runs.push_back(std::move(r));
+  }
+  std::string html;
+  const Status st = replay_page(doc, &html);
+  ASSERT_TRUE(st.ok()) << st.message;
+  EXPECT_LT(html.size(), 5'000'000u) << html.size() << " bytes";
+}
+
+}  // namespace
+}  // namespace apfsim::viewer
