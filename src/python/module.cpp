@@ -7,6 +7,7 @@
 #include "app/batch.hpp"
 #include "app/report.hpp"
 #include "app/flight.hpp"
+#include "app/replay.hpp"
 #include "app/run_dir.hpp"
 #include "app/sensing.hpp"
 #include "app/summary_json.hpp"
@@ -316,6 +317,22 @@ PYBIND11_MODULE(_apfsim, m) {
   m.def("scan", &scan, py::arg("scenario"), py::arg("at"), py::arg("yaw_rad"));
   m.def("batch", &batch);
   m.def("methods", &methods);
+  // `apfsim view DIR`: (the page written, "" and 0) or ("", the message, the exit code).
+  m.def("view", [](const std::string& dir) {
+    std::string err;
+    const app::ViewDir kind = app::view_dir_kind(dir);
+    if (kind == app::ViewDir::kNone) {
+      return py::make_tuple("", "apfsim view: " + dir + ": not a run, compare or batch directory", 2);
+    }
+    const bool batch = kind == app::ViewDir::kBatch;
+    int rc = 0;
+    {
+      py::gil_scoped_release release;
+      rc = batch ? app::write_batch_page(dir, &err) : app::write_replay(dir, &err);
+    }
+    if (rc != 0) return py::make_tuple("", err, rc);
+    return py::make_tuple(dir + (batch ? "/report.html" : "/replay.html"), "", 0);
+  });
   m.def("register_method", &register_python_method, py::arg("name"), py::arg("factory"), py::arg("description"));
   m.def("log_csv_header", [](const std::vector<std::string>& names) { return app::log_csv_header(names); });
   m.def("log_stride_for", [](double rate_hz, double control_rate_hz) {

@@ -26,7 +26,7 @@ const READY_TIMEOUT_MS = 30000;
 const TOTAL_TIMEOUT_MS = 115000;
 const POSITION_TOLERANCE_M = 0.01;
 const DURATION_TOLERANCE_S = 0.01;
-const MAX_PAGE_BYTES = 5 * 1024 * 1024;
+const MAX_PAGE_BYTES = 5e6; // the issue's 5 MB, as ReplayPage.AHundredSecondCompareAtEveryBudgetCapFitsInFiveMegabytes
 const VIEWPORT = { width: 1440, height: 900 };
 
 // ------------------------------------------------------------ arguments
@@ -250,7 +250,7 @@ async function waitReady(page, problems, global, label) {
 
 function checkPageSize(file, label) {
   const bytes = statSync(file).size;
-  check(`${label}: page size`, bytes <= MAX_PAGE_BYTES, `${(bytes / 1048576).toFixed(2)} MB (limit ${MAX_PAGE_BYTES / 1048576} MB)`);
+  check(`${label}: page size`, bytes <= MAX_PAGE_BYTES, `${(bytes / 1e6).toFixed(2)} MB (limit ${MAX_PAGE_BYTES / 1e6} MB)`);
 }
 
 async function checkCanvas(page, label, shot) {

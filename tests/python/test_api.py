@@ -101,6 +101,19 @@ def test_run_with_render_draws_the_images_and_a_log_rate_thins_the_log(tmp_path)
         apfsim.run(S1, log_rate=7)
 
 
+def test_view_writes_the_page_the_cli_writes(tmp_path, cli):
+    apfsim.run(S1, out=tmp_path / "run")  # render=False: no replay.html yet
+    assert not (tmp_path / "run" / "replay.html").exists()
+    page = apfsim.view(tmp_path / "run")
+    assert page == str(tmp_path / "run" / "replay.html")
+    first = (tmp_path / "run" / "replay.html").read_bytes()
+    cli("view", tmp_path / "run")
+    assert (tmp_path / "run" / "replay.html").read_bytes() == first
+    assert b'id="apfsim-data"' in first
+    with pytest.raises(ValueError, match="not a run, compare or batch directory"):
+        apfsim.view(tmp_path)
+
+
 def test_seed_loads_the_scenario_again_with_that_seed():
     a = apfsim.load_scenario(FOREST, overrides={"seed": 3})
     b = apfsim.load_scenario(FOREST).with_overrides({"seed": 3})

@@ -23,7 +23,7 @@ from ._apfsim import Command, Follow, GoalPoint, Observation, Offset, Velocity
 
 __all__ = [
     "Scenario", "Run", "ScenarioError", "MethodError", "Command", "Follow", "Velocity", "GoalPoint", "Offset",
-    "Observation", "load_scenario", "plan", "run", "scan", "batch", "register_method", "methods",
+    "Observation", "load_scenario", "plan", "run", "scan", "batch", "view", "register_method", "methods",
 ]
 
 
@@ -240,6 +240,20 @@ def scan(scenario, at, yaw=0.0):
     points, min and max)."""
     at = np.asarray(at, dtype=float).reshape(3)
     return _apfsim.scan(_as_scenario(scenario)._flyable(), at, float(yaw))
+
+
+def view(directory):
+    """Writes the directory's page for the browser, as `apfsim view`:
+    replay.html for a run or compare directory, report.html for a batch
+    directory. Returns the page's path. A directory that is none of these,
+    or whose files cannot be read, raises ValueError; a page that cannot be
+    written, OSError."""
+    page, message, code = _apfsim.view(os.fspath(directory))
+    if code == 2:
+        raise ValueError(message)
+    if code != 0:
+        raise OSError(message)
+    return page
 
 
 def _seed_list(seeds):
