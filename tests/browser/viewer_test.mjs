@@ -15,7 +15,7 @@
 //
 // Exit status: 0 all checks passed, 1 a check failed, 2 bad arguments,
 // 77 skipped (no /usr/bin/chromium or no node_modules/puppeteer-core).
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, statSync } from 'node:fs';
+import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { basename, join, resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
@@ -276,6 +276,33 @@ async function checkCanvas(page, label, shot) {
 
 const fmtP = (p) => `(${p.map((v) => v.toFixed(3)).join(', ')})`;
 
+/**
+ * The times of the scans a page keeps of RUN_DIR/clouds (scan_NNNNN.pcd, k at
+ * k / rate): every (rate / 2)-th, as FORMAT.md's 2 Hz. The rate is read from
+ * scenario.resolved.yaml's sensor section.
+ */
+function keptScanTimes(runDir) {
+  const dir = join(runDir, 'clouds');
+  if (!existsSync(dir)) return [];
+  const yaml = readFileSync(join(runDir, 'scenario.resolved.yaml'), 'utf8');
+  const m = /^sensor:\n(?:[ ]+.*\n)*?[ ]+rate_hz: ([0-9.eE+-]+)/m.exec(yaml);
+  if (!m) throw new Error(`${runDir}/scenario.resolved.yaml: no sensor.rate_hz`);
+  const rate = Number(m[1]);
+  const every = Math.max(1, Math.round(rate / 2));
+  return readdirSync(dir)
+    .map((f) => /^scan_(\d{5})\.pcd$/.exec(f))
+    .filter((x) => x && Number(x[1]) % every === 0)
+    .map((x) => Number(x[1]) / rate)
+    .sort((a, b) => a - b);
+}
+
+/** The kept scan time closest to t (the earlier on a tie). */
+function nearestScanTime(times, t) {
+  let best = times[0];
+  for (const s of times) if (Math.abs(s - t) < Math.abs(best - t) - 1e-9) best = s;
+  return best;
+}
+
 /** Seeks to three times and compares each run's vehicle with its log.csv. */
 async function checkSeeks(page, label, logs, shotBase) {
   const duration = await page.evaluate(() => window.apfsimReplay.duration());
@@ -283,10 +310,15 @@ async function checkSeeks(page, label, logs, shotBase) {
     const got = await page.evaluate((tt) => {
       const r = window.apfsimReplay;
       r.seek(tt);
-      return { time: r.time(), pos: r.runs().map((_, i) => r.vehiclePosition(i)) };
+      return { time: r.time(), pos: r.runs().map((_, i) => r.vehiclePosition(i)), scan: r.runs().map((_, i) => r.scanTime(i)) };
     }, t);
     check(`${label}: time() after seek(${t.toFixed(2)})`, Math.abs(got.time - t) < 1e-9, `${got.time}`);
     logs.forEach((log, i) => {
+      if (log.scans.length > 0) {
+        const want = nearestScanTime(log.scans, t);
+        check(`${label}: ${log.name} scan shown at t = ${t.toFixed(2)} s`, got.scan[i] !== null && Math.abs(got.scan[i] - want) < 1e-9,
+          `page ${got.scan[i]} s, the kept scan closest in time ${want} s`);
+      }
       const want = logPositionAt(log.data, t);
       const e = dist(got.pos[i], want);
       check(`${label}: ${log.name} at t = ${t.toFixed(2)} s`, e <= POSITION_TOLERANCE_M,
@@ -302,7 +334,10 @@ async function checkReplay(browser, dir, shots, kind) {
   if (!check(`${label}: replay.html exists`, existsSync(file), file)) return;
   checkPageSize(file, label);
   const names = kind === 'compare' ? ['modified', 'conventional'] : [null];
-  const logs = names.map((n) => ({ name: n || 'vehicle', data: readLog(join(n ? join(dir, n) : dir, 'log.csv')) }));
+  const logs = names.map((n) => {
+    const runDir = n ? join(dir, n) : dir;
+    return { name: n || 'vehicle', data: readLog(join(runDir, 'log.csv')), scans: keptScanTimes(runDir) };
+  });
   const { page, problems } = await openPage(browser, file);
   try {
     if (!(await waitReady(page, problems, 'apfsimReplay', label))) return;

@@ -418,6 +418,12 @@ class Replay {
       duration: () => this.duration,
       time: () => this.t,
       runs: () => this.runs.map((r) => r.name),
+      scanTime: (i = 0) => {
+        const r = this.runs[i];
+        if (!r) throw new RangeError(`apfsim: no run ${i} (the page has ${this.runs.length})`);
+        const scan = r.cloud.shownScan();
+        return scan ? scan.t_s : null;
+      },
       vehiclePosition: (i = 0) => {
         const r = this.runs[i];
         if (!r) throw new RangeError(`apfsim: no run ${i} (the page has ${this.runs.length})`);

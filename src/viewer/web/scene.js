@@ -338,8 +338,8 @@ export function setDropLine(line, p, groundZ) {
 
 /**
  * A run's LiDAR scans (FORMAT.md, runs[].clouds) as one Points object whose
- * buffer is refilled with the scan shown. Saved scans: the latest scan with
- * t_s <= t (none before the first). The run's last scan only: always that one.
+ * buffer is refilled with the scan shown. Saved scans: the one closest in
+ * time to t. The run's last scan only: always that one.
  */
 export class CloudView {
   constructor(clouds, color) {
@@ -373,8 +373,12 @@ export class CloudView {
   indexAt(t) {
     if (this.scans.length === 0) return -1;
     if (this.source === 'last') return this.scans.length - 1;
-    let k = -1;
-    for (let i = 0; i < this.scans.length && this.scans[i].t_s <= t + 1e-9; i++) k = i;
+    // The scan closest in time (the earlier one on a tie), as the issue asks;
+    // the HUD names its time, which may be up to half a kept period away.
+    let k = 0;
+    for (let i = 1; i < this.scans.length; i++) {
+      if (Math.abs(this.scans[i].t_s - t) < Math.abs(this.scans[k].t_s - t) - 1e-9) k = i;
+    }
     return k;
   }
 
