@@ -14,19 +14,11 @@ namespace apfsim::app {
 namespace {
 
 int cmd_view(const std::string& dir) {
-  std::string err;
-  const ViewDir kind = view_dir_kind(dir);
-  if (kind == ViewDir::kNone) {
-    return bad_input("apfsim view: " + dir +
-                     ": not a run, compare or batch directory (no log.csv, modified/ and conventional/, or results.csv)");
-  }
-  const bool batch = kind == ViewDir::kBatch;
-  const int rc = batch ? write_batch_page(dir, &err) : write_replay(dir, &err);
-  if (rc != 0) {
+  std::string page, err;
+  if (const int rc = write_view(dir, &page, &err); rc != 0) {
     std::cerr << err << "\n";
     return rc;
   }
-  const std::string page = dir + (batch ? "/report.html" : "/replay.html");
   std::error_code ec;
   const auto bytes = std::filesystem::file_size(page, ec);
   fmt::print("wrote {} ({:.2f} MB)\n", page, ec ? 0.0 : static_cast<double>(bytes) / 1e6);

@@ -23,6 +23,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// fs::exists without throwing (an unreadable path is not there).
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return fs::exists(path, ec);
+}
+
 bool read_text(const std::string& path, std::string* out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -32,18 +38,61 @@ bool read_text(const std::string& path, std::string* out) {
   return true;
 }
 
-// The log at the page's rate; a log longer than kReplayMaxRows rows at that
-// rate is kept at the highest lower rate that fits (whole divisions of it).
-bool replay_log(const std::string& path, viewer::ReplayLog* out, std::string* error) {
-  double rate_hz = viewer::kReplayRate_hz;
-  RunSeries series;
-  if (!read_series(path, &series, error, 1.0 / rate_hz)) return false;
-  for (int k = 2; series.size() > viewer::kReplayMaxRows; ++k) {
-    rate_hz = viewer::kReplayRate_hz / k;
-    series = RunSeries{};
-    if (!read_series(path, &series, error, 1.0 / rate_hz)) return false;
+void copy_row(const RunSeries& s, std::size_t i, RunSeries* out) {
+  out->t_s.push_back(s.t_s[i]);
+  out->p_W_m.push_back(s.p_W_m[i]);
+  out->rpy_rad.push_back(s.rpy_rad[i]);
+  out->f_t.push_back(s.f_t[i]);
+  out->f_t_norm.push_back(s.f_t_norm[i]);
+  out->active.push_back(s.active[i]);
+}
+
+// The rows of `s` at positions 0, k, 2k, ... and the last.
+RunSeries every_kth(const RunSeries& s, std::size_t k) {
+  RunSeries out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (i % k != 0 && i + 1 != s.size()) continue;
+    copy_row(s, i, &out);
   }
-  out->rate_hz = rate_hz;
+  return out;
+}
+
+// The rows whose time, position, attitude and forces are all finite (a
+// diverged run's last rows may not be).
+RunSeries finite_rows(const RunSeries& s) {
+  RunSeries out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!std::isfinite(s.t_s[i]) || !s.p_W_m[i].allFinite() || !s.rpy_rad[i].allFinite() || !s.f_t[i].allFinite() ||
+        !std::isfinite(s.f_t_norm[i])) {
+      continue;
+    }
+    copy_row(s, i, &out);
+  }
+  return out;
+}
+
+// The log at the page's rate: every n-th row (n the largest whole number
+// with the log's rate / n >= 20 Hz, at least 1) and the last; a log that would still have more than
+// kReplayMaxRows rows keeps every k-th of those. Rows that are not finite
+// are left out; a log with no row left is an error.
+bool replay_log(const std::string& path, viewer::ReplayLog* out, std::string* error) {
+  const double dt_s = log_row_spacing_s(path);
+  // The largest whole division of the log's rate that stays at 20 Hz or more.
+  const std::size_t stride =
+      dt_s > 0.0 ? static_cast<std::size_t>(std::max(1.0, std::floor(1.0 / (viewer::kReplayRate_hz * dt_s) + 1e-6)))
+                 : 1;
+  RunSeries series;
+  if (!read_series(path, &series, error, stride)) return false;
+  series = finite_rows(series);
+  if (series.size() == 0) {
+    *error = path + ": no rows (with finite values) to replay";
+    return false;
+  }
+  std::size_t k = 1;
+  const auto kept = [&](std::size_t kk) { return (series.size() - 1) / kk + 1 + ((series.size() - 1) % kk != 0); };
+  while (kept(k) > viewer::kReplayMaxRows) ++k;
+  if (k > 1) series = every_kth(series, k);
+  out->rate_hz = dt_s > 0.0 ? 1.0 / (dt_s * static_cast<double>(stride * k)) : 0.0;
   out->t_s = std::move(series.t_s);
   out->p_W_m = std::move(series.p_W_m);
   out->rpy_rad = std::move(series.rpy_rad);
@@ -76,14 +125,39 @@ std::vector<Eigen::Vector3f> subsample(const std::vector<Eigen::Vector3f>& pts, 
   return out;
 }
 
-// The scan files of DIR/clouds (scan_NNNNN.pcd), by index.
+// k of "scan_<k>.pcd" (five or more digits, as run_dir.cpp names them),
+// or -1 for any other name.
+long scan_index(const std::string& name) {
+  const std::string head = "scan_", tail = ".pcd";
+  if (name.size() < head.size() + 5 + tail.size() || name.compare(0, head.size(), head) != 0 ||
+      name.compare(name.size() - tail.size(), tail.size(), tail) != 0) {
+    return -1;
+  }
+  const std::string digits = name.substr(head.size(), name.size() - head.size() - tail.size());
+  if (digits.size() > 12 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return -1;
+  }
+  return std::stol(digits);
+}
+
+// The scan count summary.json gives, or -1.
+long summary_scans(const std::string& dir) {
+  Json j;
+  if (read_json_file(dir + "/summary.json", &j) != JsonRead::kOk || !j.is_object()) return -1;
+  const auto it = j.find("scans");
+  return it != j.end() && it->is_number_integer() ? it->get<long>() : -1;
+}
+
+// The scan files of DIR/clouds by index: those of this run only (k below
+// summary.json's scan count, when it gives one: a directory flown into
+// again keeps an earlier run's higher-numbered files).
 std::map<long, std::string> saved_scans(const std::string& dir) {
   std::map<long, std::string> scans;
+  const long count = summary_scans(dir);
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir + "/clouds", ec)) {
-    const std::string name = e.path().filename().string();
-    long k = -1;
-    if (name.size() == 14 && std::sscanf(name.c_str(), "scan_%5ld.pcd", &k) == 1 && k >= 0) scans[k] = e.path().string();
+    const long k = scan_index(e.path().filename().string());
+    if (k >= 0 && (count < 0 || k < count)) scans[k] = e.path().string();
   }
   return scans;
 }
@@ -91,13 +165,8 @@ std::map<long, std::string> saved_scans(const std::string& dir) {
 // When the last scan was taken: summary.json's scan count at the sensor's
 // rate (scan k is at k / rate), else the end of the log.
 double last_scan_time(const std::string& dir, const scenario::Scenario& s, const viewer::ReplayLog& log) {
-  Json j;
-  if (read_json_file(dir + "/summary.json", &j) == JsonRead::kOk && j.is_object()) {
-    const auto it = j.find("scans");
-    if (it != j.end() && it->is_number_integer() && it->get<long>() > 0) {
-      return static_cast<double>(it->get<long>() - 1) / s.sensor.rate_hz;
-    }
-  }
+  const long count = summary_scans(dir);
+  if (count > 0) return static_cast<double>(count - 1) / s.sensor.rate_hz;
   return log.t_s.empty() ? 0.0 : log.t_s.back();
 }
 
@@ -114,7 +183,7 @@ bool replay_clouds(const std::string& dir, const scenario::Scenario& s, const vi
   }
   if (!chosen.empty()) {
     out->source = "saved";
-  } else if (fs::exists(dir + "/last_scan.pcd")) {
+  } else if (exists(dir + "/last_scan.pcd")) {
     out->source = "last";
     chosen.emplace_back(last_scan_time(dir, s, log), dir + "/last_scan.pcd");
   } else {
@@ -138,9 +207,16 @@ bool replay_clouds(const std::string& dir, const scenario::Scenario& s, const vi
   return true;
 }
 
+// The moving obstacles' tracks of one obstacles.csv.
+struct Tracks {
+  std::vector<double> t_s;
+  std::vector<viewer::ObstacleTrack> tracks;
+};
+
 // obstacles.csv (t_s,obstacle,x_m,y_m,z_m; every moving obstacle at each
-// time) into the page's tracks; a run without the file has none.
-bool read_tracks(const std::string& path, viewer::ReplayDoc* doc, std::string* error) {
+// time; obstacle indexes world.obstacles, of which there are `obstacles`)
+// into *out; a run without the file has none.
+bool read_tracks(const std::string& path, std::size_t obstacles, Tracks* out, std::string* error) {
   std::ifstream in(path);
   if (!in) return true;
   std::string line;
@@ -160,15 +236,20 @@ bool read_tracks(const std::string& path, viewer::ReplayDoc* doc, std::string* e
       *error = path + ":" + std::to_string(lineno) + ": expected t_s,obstacle,x_m,y_m,z_m";
       return false;
     }
-    if (doc->track_t_s.empty() || t > doc->track_t_s.back()) doc->track_t_s.push_back(t);
-    auto [it, added] = track_of.emplace(obstacle, doc->tracks.size());
-    if (added) doc->tracks.push_back({obstacle, {}});
-    doc->tracks[it->second].p_W_m.emplace_back(x, y, z);
+    if (obstacle < 0 || static_cast<std::size_t>(obstacle) >= obstacles) {
+      *error = path + ":" + std::to_string(lineno) + ": obstacle " + std::to_string(obstacle) +
+               " is not one of world.obstacles (" + std::to_string(obstacles) + ")";
+      return false;
+    }
+    if (out->t_s.empty() || t > out->t_s.back()) out->t_s.push_back(t);
+    auto [it, added] = track_of.emplace(obstacle, out->tracks.size());
+    if (added) out->tracks.push_back({obstacle, {}});
+    out->tracks[it->second].p_W_m.emplace_back(x, y, z);
   }
-  for (const viewer::ObstacleTrack& tr : doc->tracks) {
-    if (tr.p_W_m.size() != doc->track_t_s.size()) {
+  for (const viewer::ObstacleTrack& tr : out->tracks) {
+    if (tr.p_W_m.size() != out->t_s.size()) {
       *error = path + ": obstacle " + std::to_string(tr.obstacle) + " has " + std::to_string(tr.p_W_m.size()) +
-               " rows, expected one per time (" + std::to_string(doc->track_t_s.size()) + ")";
+               " rows, expected one per time (" + std::to_string(out->t_s.size()) + ")";
       return false;
     }
   }
@@ -200,7 +281,14 @@ bool read_replay_run(const std::string& run_dir, const std::string& name, const 
     doc->f_threshold = s.apf.forces.f_threshold;
     sim::VehicleModel vm;
     if (sim::load_vehicle_model(s.uav.urdf, s.uav.rotors, &vm).ok()) doc->vehicle_mesh = vm.visual_mesh;
-    if (!read_tracks(run_dir + "/obstacles.csv", doc, error)) return false;
+  }
+  // A compare's runs move the same obstacles the same way: the longer
+  // flight's tracks cover the other's.
+  Tracks tracks;
+  if (!read_tracks(run_dir + "/obstacles.csv", doc->world.obstacles.size(), &tracks, error)) return false;
+  if (!tracks.t_s.empty() && (doc->track_t_s.empty() || tracks.t_s.back() > doc->track_t_s.back())) {
+    doc->track_t_s = std::move(tracks.t_s);
+    doc->tracks = std::move(tracks.tracks);
   }
   doc->runs.push_back(std::move(run));
   return true;
@@ -258,9 +346,9 @@ std::vector<std::string> csv_cells(const std::string& line) {
 }  // namespace
 
 ViewDir view_dir_kind(const std::string& dir) {
-  if (fs::exists(dir + "/results.csv")) return ViewDir::kBatch;
-  if (fs::exists(dir + "/log.csv")) return ViewDir::kRun;
-  if (fs::exists(dir + "/modified/log.csv") && fs::exists(dir + "/conventional/log.csv")) return ViewDir::kCompare;
+  if (exists(dir + "/results.csv")) return ViewDir::kBatch;
+  if (exists(dir + "/log.csv")) return ViewDir::kRun;
+  if (exists(dir + "/modified/log.csv") && exists(dir + "/conventional/log.csv")) return ViewDir::kCompare;
   return ViewDir::kNone;
 }
 
@@ -273,8 +361,7 @@ int write_replay(const std::string& dir, std::string* error) {
   viewer::ReplayDoc doc;
   doc.kind = kind == ViewDir::kRun ? "run" : "compare";
   if (kind == ViewDir::kRun) {
-    if (!read_replay_run(dir, dir_name(dir), kModifiedColor,
-                         viewer::kCloudPointsPerPage, &doc, error)) {
+    if (!read_replay_run(dir, dir_name(dir), kModifiedColor, viewer::kCloudPointsPerPage, &doc, error)) {
       return 2;
     }
   } else {
@@ -287,8 +374,10 @@ int write_replay(const std::string& dir, std::string* error) {
   }
   std::string html;
   if (Status st = viewer::replay_page(doc, &html); !st.ok()) {
+    // What the directory holds (an obstacle, a position) is bad input; the
+    // page's own assets missing is not.
     *error = "apfsim view: " + dir + ": " + st.message;
-    return 1;
+    return st.code == Status::Code::kInternal ? 1 : 2;
   }
   return write_page(dir + "/replay.html", html, error);
 }
@@ -321,7 +410,7 @@ int write_batch_page(const std::string& dir, std::string* error) {
     std::optional<std::string> replay;
     if (run_dir_col < static_cast<long>(cells.size())) {
       const std::string rel = cells[static_cast<std::size_t>(run_dir_col)] + "/replay.html";
-      if (fs::exists(dir + "/" + rel)) replay = rel;
+      if (exists(dir + "/" + rel)) replay = rel;
     }
     table.rows.push_back(std::move(cells));
     table.replays.push_back(replay);
@@ -334,6 +423,19 @@ int write_batch_page(const std::string& dir, std::string* error) {
     return 1;
   }
   return write_page(dir + "/report.html", html, error);
+}
+
+int write_view(const std::string& dir, std::string* page, std::string* error) {
+  const ViewDir kind = view_dir_kind(dir);
+  if (kind == ViewDir::kNone) {
+    *error = "apfsim view: " + dir +
+             ": not a run, compare or batch directory (no log.csv, modified/ and conventional/, or results.csv)";
+    return 2;
+  }
+  const bool batch = kind == ViewDir::kBatch;
+  const int rc = batch ? write_batch_page(dir, error) : write_replay(dir, error);
+  if (rc == 0) *page = (fs::path(dir) / (batch ? "report.html" : "replay.html")).lexically_normal().string();
+  return rc;
 }
 
 }  // namespace apfsim::app

@@ -21,4 +21,8 @@ int write_replay(const std::string& dir, std::string* error);
 // linking to its run's replay.html where that exists. Exit codes as above.
 int write_batch_page(const std::string& dir, std::string* error);
 
+// `apfsim view DIR`: the page for whatever kind of directory DIR is; *page
+// is its path. Exit codes as above (2 for a directory of no such kind).
+int write_view(const std::string& dir, std::string* page, std::string* error);
+
 }  // namespace apfsim::app

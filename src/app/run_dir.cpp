@@ -8,7 +8,32 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <vector>
+
 namespace apfsim::app {
+
+namespace {
+
+// What an earlier run into dir may have left that this one might not write
+// again (files written only with some options or worlds): removed first, so
+// the directory holds one run's outputs. Nothing else in dir is touched.
+void remove_stale_outputs(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const char* f : {"summary.json", "replay.html", "last_scan.pcd", "scene.png", "xy.png", "forces.png",
+                        "obstacles.csv", "tracks.csv", "plans.csv"}) {
+    fs::remove(fs::path(dir) / f, ec);
+  }
+  std::vector<fs::path> scans;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "clouds", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("scan_", 0) == 0 && e.path().extension() == ".pcd") scans.push_back(e.path());
+  }
+  for (const auto& p : scans) fs::remove(p, ec);
+}
+
+}  // namespace
 
 int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::string& dir, const RunDirOptions& o,
                  RunResult* result, std::string* error) {
@@ -22,6 +47,7 @@ int run_into_dir(const scenario::Scenario& s, RunOptions options, const std::str
     *error = "apfsim: --out " + err;
     return 1;
   }
+  remove_stale_outputs(dir);
   if (o.save_clouds) {
     if (!make_dirs(dir + "/clouds", &err)) {
       *error = "apfsim: --out " + err;

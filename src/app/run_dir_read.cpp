@@ -4,6 +4,8 @@
 #include "app/flight.hpp"
 #include "app/json_io.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -16,11 +18,12 @@ namespace {
 // log.csv's header: column name -> index; false (with *error) when a
 // needed column is missing.
 bool header_columns(const std::string& path, const std::string& line, std::map<std::string, int>* col,
-                    std::string* error) {
+                    std::size_t* fields, std::string* error) {
   std::stringstream ss(line);
   std::string name;
   int i = 0;
   while (std::getline(ss, name, ',')) (*col)[name] = i++;
+  *fields = static_cast<std::size_t>(i);
   const char* needed[] = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad",
                           "f_t_x", "f_t_y", "f_t_z", "f_t_norm", "apf_active"};
   for (const char* n : needed) {
@@ -48,7 +51,7 @@ void push_row(const std::vector<double>& v, const Columns& c, RunSeries* out) {
 
 }  // namespace
 
-bool read_series(const std::string& path, RunSeries* out, std::string* error, double min_dt_s) {
+bool read_series(const std::string& path, RunSeries* out, std::string* error, std::size_t stride) {
   std::ifstream in(path);
   if (!in) {
     *error = path + ": not found or unreadable";
@@ -60,12 +63,14 @@ bool read_series(const std::string& path, RunSeries* out, std::string* error, do
     return false;
   }
   std::map<std::string, int> col;
-  if (!header_columns(path, line, &col, error)) return false;
+  std::size_t fields = 0;
+  if (!header_columns(path, line, &col, &fields, error)) return false;
   auto ix = [&](const char* n) { return static_cast<std::size_t>(col[n]); };
   const Columns c{ix("t_s"),   ix("x_m"),   ix("y_m"),   ix("z_m"),   ix("roll_rad"), ix("pitch_rad"),
                   ix("yaw_rad"), ix("f_t_x"), ix("f_t_y"), ix("f_t_z"), ix("f_t_norm"), ix("apf_active")};
+  stride = std::max<std::size_t>(1, stride);
   std::vector<double> v, skipped;  // skipped: the last row read and not kept
-  double next_t_s = 0.0;
+  std::size_t row = 0;
   int lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;
@@ -74,21 +79,33 @@ bool read_series(const std::string& path, RunSeries* out, std::string* error, do
     std::stringstream ss(line);
     std::string cell;
     while (std::getline(ss, cell, ',')) v.push_back(std::strtod(cell.c_str(), nullptr));
-    if (v.size() < col.size()) {
+    if (v.size() < fields) {
       *error = path + ": line " + std::to_string(lineno) + " has " + std::to_string(v.size()) + " columns, expected " +
-               std::to_string(col.size());
+               std::to_string(fields);
       return false;
     }
-    if (min_dt_s > 0.0 && !out->t_s.empty() && v[c.t] < next_t_s) {
+    if (row++ % stride != 0) {
       skipped.swap(v);
       continue;
     }
     skipped.clear();
-    next_t_s = v[c.t] + min_dt_s - 1e-6;
     push_row(v, c, out);
   }
   if (!skipped.empty()) push_row(skipped, c, out);
   return true;
+}
+
+double log_row_spacing_s(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  double t[2] = {0.0, 0.0};
+  int rows = 0;
+  std::getline(in, line);  // the header; t_s is the first column
+  while (rows < 2 && std::getline(in, line)) {
+    if (!line.empty()) t[rows++] = std::strtod(line.c_str(), nullptr);
+  }
+  const double dt = t[1] - t[0];
+  return rows == 2 && std::isfinite(dt) && dt > 0.0 ? dt : 0.0;
 }
 
 RunLabel read_run_label(const std::string& summary_path) {

@@ -11,10 +11,13 @@
 
 namespace apfsim::app {
 
-// log.csv's columns the images and the replay need. With min_dt_s > 0 a
-// row is kept only when it is at least min_dt_s (less 1 µs) after the last
-// kept one; the first and the last row are always kept.
-bool read_series(const std::string& path, RunSeries* out, std::string* error, double min_dt_s = 0.0);
+// log.csv's columns the images and the replay need: data rows 0, stride,
+// 2 stride, ... and always the last.
+bool read_series(const std::string& path, RunSeries* out, std::string* error, std::size_t stride = 1);
+
+// The time between log.csv's first two rows (s), or 0 when it has fewer
+// than two rows or they do not increase.
+double log_row_spacing_s(const std::string& path);
 
 // The method and status of a run's summary.json, read once ("?" for what
 // cannot be read or is absent).

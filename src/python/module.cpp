@@ -317,21 +317,15 @@ PYBIND11_MODULE(_apfsim, m) {
   m.def("scan", &scan, py::arg("scenario"), py::arg("at"), py::arg("yaw_rad"));
   m.def("batch", &batch);
   m.def("methods", &methods);
-  // `apfsim view DIR`: (the page written, "" and 0) or ("", the message, the exit code).
+  // `apfsim view DIR`: (the page written, "", 0) or ("", the message, the exit code).
   m.def("view", [](const std::string& dir) {
-    std::string err;
-    const app::ViewDir kind = app::view_dir_kind(dir);
-    if (kind == app::ViewDir::kNone) {
-      return py::make_tuple("", "apfsim view: " + dir + ": not a run, compare or batch directory", 2);
-    }
-    const bool batch = kind == app::ViewDir::kBatch;
+    std::string page, err;
     int rc = 0;
     {
       py::gil_scoped_release release;
-      rc = batch ? app::write_batch_page(dir, &err) : app::write_replay(dir, &err);
+      rc = app::write_view(dir, &page, &err);
     }
-    if (rc != 0) return py::make_tuple("", err, rc);
-    return py::make_tuple(dir + (batch ? "/report.html" : "/replay.html"), "", 0);
+    return py::make_tuple(page, err, rc);
   });
   m.def("register_method", &register_python_method, py::arg("name"), py::arg("factory"), py::arg("description"));
   m.def("log_csv_header", [](const std::vector<std::string>& names) { return app::log_csv_header(names); });

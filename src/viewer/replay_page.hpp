@@ -15,7 +15,7 @@
 
 namespace apfsim::viewer {
 
-// A run's log, already decimated (replay_log_stride): one row per sample.
+// A run's log, already decimated (app/replay.cpp): one row per sample.
 struct ReplayLog {
   double rate_hz = 0.0;  // rows per second (nominal)
   std::vector<double> t_s;
@@ -24,7 +24,9 @@ struct ReplayLog {
   std::vector<std::uint8_t> apf_active;
 };
 
-// One LiDAR scan: its time, the sensor's position then, its points (world).
+// One LiDAR scan: its time, a reference point near the sensor then (the
+// points are stored in centimetres from it; the app uses the logged vehicle
+// position nearest the scan), its points (world).
 struct ReplayScan {
   double t_s = 0.0;
   Vec3 o_W_m = Vec3::Zero();
@@ -82,8 +84,8 @@ bool viewer_available();
 Status replay_page(const ReplayDoc& doc, std::string* html);
 Status report_page(const BatchTable& table, std::string* html);
 
-// The data alone (the JSON in the page's apfsim-data element, before its
-// "</" escaping), for tests and for tools that want it without the page.
+// The data alone (the JSON in the page's apfsim-data element, before every
+// "<" is escaped), for tests and for tools that want it without the page.
 Status replay_data(const ReplayDoc& doc, std::string* json);
 std::string report_data(const BatchTable& table);
 

@@ -24,13 +24,13 @@ std::string fmt_row(int k) {
          ",0,2,0,0,0,0,0,0,0,0\n";
 }
 
-TEST(ReadSeries, AtTwentyHertzItKeepsEveryFifthRowOfAHundredHertzLogAndTheLast) {
+TEST(ReadSeries, AtStrideFiveItKeepsEveryFifthRowOfAHundredHertzLogAndTheLast) {
   std::string csv = kHeader;
   for (int k = 0; k <= 103; ++k) csv += fmt_row(k);
   const std::string path = write_scratch("series", "log.csv", csv);
   app::RunSeries s;
   std::string err;
-  ASSERT_TRUE(app::read_series(path, &s, &err, 0.05)) << err;
+  ASSERT_TRUE(app::read_series(path, &s, &err, 5)) << err;
   ASSERT_EQ(s.size(), 22u);  // 0.00, 0.05, ..., 1.00 and the last row, 1.03
   for (std::size_t i = 0; i + 1 < s.size(); ++i) EXPECT_NEAR(s.t_s[i], 0.05 * static_cast<double>(i), 1e-12);
   EXPECT_DOUBLE_EQ(s.t_s.back(), 1.03);
@@ -112,6 +112,88 @@ TEST(View, SavedCloudsAreTheScansAtTwoHertzSubsampled) {
   for (std::size_t i = 0; i < clouds["scans"].size(); ++i) {
     EXPECT_NEAR(clouds["scans"][i]["t_s"].get<double>(), 0.5 * static_cast<double>(i), 1e-12);
   }
+}
+
+TEST(View, ARunIntoADirectoryFlownBeforeLeavesNoneOfTheEarlierRunsScansOrPages) {
+  const std::string d = fresh_dir("reused");
+  const std::string sc = std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml";
+  ASSERT_EQ(run_cli("run " + sc + " --out " + d + " --save-clouds --image-size 320x240").code, 0);
+  ASSERT_TRUE(fs::exists(d + "/clouds/scan_00000.pcd"));
+  std::ofstream(d + "/notes.txt") << "mine";
+  ASSERT_EQ(run_cli("run " + sc + " --out " + d + " --no-render").code, 0);
+  EXPECT_FALSE(fs::exists(d + "/clouds/scan_00000.pcd"));
+  for (const char* f : {"replay.html", "last_scan.pcd", "scene.png", "xy.png", "forces.png"}) {
+    EXPECT_FALSE(fs::exists(d + "/" + f)) << f;
+  }
+  EXPECT_TRUE(fs::exists(d + "/summary.json"));
+  EXPECT_EQ(slurp(d + "/notes.txt"), "mine");  // not an apfsim output: left alone
+}
+
+TEST(View, GivenALogWithOnlyItsHeaderThenExit2NamingIt) {
+  const std::string d = fresh_dir("header_only");
+  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
+                              " --no-render");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string log = slurp(d + "/log.csv");
+  std::ofstream(d + "/log.csv") << log.substr(0, log.find('\n') + 1);
+  const CliResult v = run_cli("view " + d);
+  EXPECT_EQ(v.code, 2);
+  EXPECT_EQ(v.err, d + "/log.csv: no rows (with finite values) to replay\n");
+}
+
+TEST(View, GivenAnObstaclesCsvNamingNoObstacleThenExit2NamingTheLine) {
+  const std::string d = fresh_dir("bad_tracks");
+  ASSERT_EQ(run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
+                    " --no-render").code,
+            0);
+  std::ofstream(d + "/obstacles.csv") << "t_s,obstacle,x_m,y_m,z_m\n0.00,7,1,2,3\n";
+  const CliResult v = run_cli("view " + d);
+  EXPECT_EQ(v.code, 2);
+  EXPECT_EQ(v.err, d + "/obstacles.csv:2: obstacle 7 is not one of world.obstacles (0)\n");
+}
+
+TEST(View, ALogAtFiftyHertzIsKeptAtItsOwnRateDividedByAWholeNumber) {
+  if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
+  const std::string d = fresh_dir("log50");
+  ASSERT_EQ(run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
+                    " --no-render --log-rate 50").code,
+            0);
+  ASSERT_EQ(run_cli("view " + d + "/").code, 0);  // a trailing slash is the same directory
+  const Json j = page_data(d + "/replay.html");
+  ASSERT_TRUE(j.is_object());
+  // 50 Hz / 2 = 25 Hz, the lowest whole division at 20 Hz or more: every other row, and the last.
+  EXPECT_DOUBLE_EQ(j["runs"][0]["log"]["rate_hz"].get<double>(), 25.0);
+  const std::size_t rows = data_lines(d + "/log.csv");
+  EXPECT_EQ(j["runs"][0]["log"]["count"].get<std::size_t>(), (rows - 1) / 2 + 1 + ((rows - 1) % 2 != 0));
+  EXPECT_EQ(j["runs"][0]["name"], "log50");
+}
+
+TEST(View, ACompareWithMovingObstaclesTracksThemOverTheLongerFlight) {
+  if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
+  const std::string d = fresh_dir("moving_compare");
+  ASSERT_EQ(run_cli("compare " + std::string(APFSIM_SOURCE_DIR) + "/scenarios/random_moving.yaml --out " + d +
+                    " --no-render").code,
+            0);
+  ASSERT_EQ(run_cli("view " + d).code, 0);
+  const Json j = page_data(d + "/replay.html");
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["kind"], "compare");
+  ASSERT_EQ(j["runs"].size(), 2u);
+  const Json& tracks = j["scene"]["obstacle_tracks"];
+  ASSERT_TRUE(tracks.is_object());
+  std::size_t moving = 0;
+  for (const auto& o : j["scene"]["obstacles"]) moving += o["moving"].get<bool>();
+  EXPECT_EQ(tracks["tracks"].size(), moving);
+  // obstacles.csv is at 10 Hz: its last row is within 0.1 s of the longer log's end.
+  double t_end = 0.0;
+  for (const char* m : {"modified", "conventional"}) {
+    app::RunSeries s;
+    std::string err;
+    ASSERT_TRUE(app::read_series(d + "/" + m + "/log.csv", &s, &err)) << err;
+    t_end = std::max(t_end, s.t_s.back());
+  }
+  const std::string t_bytes = tracks["t_s_f64"];
+  EXPECT_NEAR(static_cast<double>(t_bytes.size()) / 4.0 * 3.0 / 8.0, std::floor(t_end * 10.0) + 1.0, 1.5);
 }
 
 TEST(View, NoRenderWritesNoReplayNorLastScan) {

@@ -373,7 +373,7 @@ async function checkBatch(browser, dir, shots) {
     check(`${label}: table rows`, domRows === records.length, `${domRows}`);
 
     const hrefs = await page.evaluate(() => [...document.querySelectorAll('table.results a')].map((a) => a.getAttribute('href')));
-    const missing = hrefs.filter((h) => !existsSync(resolve(dir, decodeURI(h.split('#')[0]))));
+    const missing = hrefs.filter((h) => !existsSync(resolve(dir, h.split('/').map(decodeURIComponent).join('/'))));
     check(`${label}: links resolve`, missing.length === 0, `${hrefs.length} links${missing.length ? `, missing: ${missing.slice(0, 3).join(', ')}` : ''}`);
     const runDir = head.indexOf('run_dir');
     if (runDir >= 0) {

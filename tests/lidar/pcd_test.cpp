@@ -70,3 +70,22 @@ TEST(Pcd, GivenAMissingFileThenItSaysSo) {
 
 }  // namespace
 }  // namespace apfsim::sim
+
+namespace apfsim::sim {
+namespace {
+
+TEST(Pcd, GivenAHugePointCountThenItFailsWithoutAllocatingIt) {
+  for (const char* data : {"binary", "ascii"}) {
+    const std::string path = test::write_scratch("pcd", std::string("huge_") + data + ".pcd",
+                                                 std::string("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                                                             "COUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 99999999999\nDATA ") +
+                                                     data + "\n1 2 3\n");
+    std::vector<Eigen::Vector3f> back;
+    const Status st = read_pcd(path, &back);
+    EXPECT_FALSE(st.ok()) << data;
+    EXPECT_TRUE(back.empty());
+  }
+}
+
+}  // namespace
+}  // namespace apfsim::sim

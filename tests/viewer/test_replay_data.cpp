@@ -164,7 +164,7 @@ TEST(ReplayPage, ThePageHoldsTheDataOnceAndNoTextEndsItsScriptEarly) {
   doc.title = "a <title> & more";
   doc.waypoints_W_m = {Vec3(0, 0, 2)};
   Shape s = box_at(Vec3(10, 0, 3), Vec3(2, 4, 6));
-  s.source = "</script><script>alert(1)</script>";
+  s.source = "</script><script>alert(1)</script><!-- <script>";
   doc.world.obstacles.push_back(s);
   doc.runs.push_back(one_row_run(Vec3(0, 0, 2)));
   std::string html;
@@ -180,6 +180,7 @@ TEST(ReplayPage, ThePageHoldsTheDataOnceAndNoTextEndsItsScriptEarly) {
   std::string expected;
   ASSERT_TRUE(replay_data(doc, &expected).ok());
   EXPECT_EQ(Json::parse(data), Json::parse(expected));
+  EXPECT_EQ(data.find('<'), std::string::npos);  // every "<" is \u003c
   EXPECT_EQ(html.find("@DATA@"), std::string::npos);
   EXPECT_EQ(html.find("@SCRIPT@"), std::string::npos);
 }

@@ -1,5 +1,6 @@
 #include "sim/lidar/pcd_reader.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -58,8 +59,17 @@ Status read_pcd(const std::string& path, std::vector<Eigen::Vector3f>* points) {
   Header h;
   if (Status st = read_header(path, in, &h); !st.ok()) return st;
   const auto n = static_cast<std::size_t>(h.points);
+  // What is left of the file bounds what POINTS may promise (a corrupt
+  // count must not allocate gigabytes).
+  const std::streamoff data_at = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto left = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg() - data_at));
+  in.seekg(data_at);
   if (h.data == "binary") {
     static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f must be packed");
+    if (n > left / sizeof(Eigen::Vector3f)) {
+      return bad(path, "the binary data holds fewer than POINTS " + std::to_string(n) + " points");
+    }
     points->resize(n);
     in.read(reinterpret_cast<char*>(points->data()), static_cast<std::streamsize>(n * sizeof(Eigen::Vector3f)));
     if (static_cast<std::size_t>(in.gcount()) != n * sizeof(Eigen::Vector3f)) {
@@ -68,7 +78,7 @@ Status read_pcd(const std::string& path, std::vector<Eigen::Vector3f>* points) {
     }
     return Status::Ok();
   }
-  points->reserve(n);
+  points->reserve(std::min(n, left / 6));  // a point takes at least "0 0 0\n"
   for (std::size_t i = 0; i < n; ++i) {
     float x = 0, y = 0, z = 0;
     if (!(in >> x >> y >> z)) {

@@ -10,6 +10,11 @@ const FILTERS = ['scenario', 'method', 'status'];
 
 const isNumber = (s) => s !== '' && Number.isFinite(Number(s)) && !/^(true|false)$/i.test(s);
 
+/** A relative path as an href: each segment percent-encoded, so '#', '?' or '%' in a name stay part of it. */
+function relativeHref(path) {
+  return String(path).split('/').map(encodeURIComponent).join('/');
+}
+
 /** Whether every non-empty cell of column c is a number (and at least one is). */
 function numericColumn(rows, c) {
   let any = false;
@@ -71,7 +76,7 @@ function main() {
   ]);
   // Rows are built once; sorting and filtering only reorder and hide them.
   const rowEls = rows.map((r, i) => el('tr', { 'data-row': String(i) }, [
-    el('td', {}, replays[i] ? el('a', { href: String(replays[i]), title: String(replays[i]) }, 'view \u25b8') : el('span', { class: 'none', text: '\u2014' })),
+    el('td', {}, replays[i] ? el('a', { href: relativeHref(replays[i]), title: String(replays[i]) }, 'view \u25b8') : el('span', { class: 'none', text: '\u2014' })),
     ...columns.map((_, c) => cell(r[c] === undefined ? '' : r[c], numeric[c], c === statusCol)),
   ]));
   let shown = 0;
