@@ -217,15 +217,12 @@ struct Tracks {
 // time; obstacle indexes world.obstacles, of which there are `obstacles`)
 // into *out; a run without the file has none.
 bool read_tracks(const std::string& path, std::size_t obstacles, Tracks* out, std::string* error) {
-  std::ifstream in(path);
-  if (!in) return true;
+  std::ifstream in;
+  bool present = false;
+  if (!open_optional_csv(path, "t_s,obstacle,x_m,y_m,z_m", &in, &present, error)) return false;
+  if (!present) return true;
   std::string line;
-  std::getline(in, line);
-  if (line != "t_s,obstacle,x_m,y_m,z_m") {
-    *error = path + ": the header is not t_s,obstacle,x_m,y_m,z_m";
-    return false;
-  }
-  std::map<int, std::size_t> track_of;  // obstacle -> index in doc->tracks
+  std::map<int, std::size_t> track_of;  // obstacle -> index in out->tracks
   int lineno = 1;
   while (std::getline(in, line)) {
     ++lineno;

@@ -129,16 +129,27 @@ std::vector<Vec3> planned_points(const scenario::Scenario& s) {
   return pts;
 }
 
-bool read_plans(const std::string& path, std::vector<std::vector<Vec3>>* out, std::string* error) {
-  out->clear();
-  std::ifstream in(path);
-  if (!in) return true;
+bool open_optional_csv(const std::string& path, const std::string& header, std::ifstream* in, bool* present,
+                       std::string* error) {
+  in->open(path);
+  *present = static_cast<bool>(*in);
+  if (!*present) return true;
   std::string line;
-  std::getline(in, line);
-  if (line != "plan,t_start_s,t_s,x_m,y_m,z_m") {
-    *error = path + ": the header is not plan,t_start_s,t_s,x_m,y_m,z_m";
+  std::getline(*in, line);
+  if (line != header) {
+    *error = path + ": the header is not " + header;
     return false;
   }
+  return true;
+}
+
+bool read_plans(const std::string& path, std::vector<std::vector<Vec3>>* out, std::string* error) {
+  out->clear();
+  std::ifstream in;
+  bool present = false;
+  if (!open_optional_csv(path, "plan,t_start_s,t_s,x_m,y_m,z_m", &in, &present, error)) return false;
+  if (!present) return true;
+  std::string line;
   int lineno = 1, last_plan = -1;
   while (std::getline(in, line)) {
     ++lineno;

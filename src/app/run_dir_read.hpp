@@ -6,6 +6,7 @@
 #include "app/run_series.hpp"
 #include "scenario/scenario.hpp"
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,12 @@ RunLabel read_run_label(const std::string& summary_path);
 // The scenario's first plan (TOPP-RA), sampled at 10 Hz; empty if it
 // cannot be planned.
 std::vector<Vec3> planned_points(const scenario::Scenario& s);
+
+// An optional CSV a run may have written (plans.csv, obstacles.csv): opened
+// with its header line read, *present false when there is no such file;
+// false with *error when its header is not `header`.
+bool open_optional_csv(const std::string& path, const std::string& header, std::ifstream* in, bool* present,
+                       std::string* error);
 
 // plans.csv (flight_io.hpp plans_csv's format) into one point list per
 // re-plan; a run without the file re-planned never (true, nothing read).

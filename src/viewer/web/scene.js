@@ -112,21 +112,17 @@ export function buildGround(sceneData, groundZ) {
   const majorXY = [];
   // Grid lines at whole multiples of the spacing (in the local frame), inside the square.
   const lines = Math.floor(half / minor);
-  if (lines <= 2000) {
-    const k0 = Math.ceil(x0 / minor);
-    const k1 = Math.floor(x1 / minor);
-    for (let k = k0; k <= k1; k++) {
+  // One line per multiple v of the spacing in [lo, hi]; segment(v) gives its two ends.
+  const addLines = (lo, hi, segment) => {
+    for (let k = Math.ceil(lo / minor); k <= Math.floor(hi / minor); k++) {
       const v = k * minor;
       const isMajor = Math.abs(v / major - Math.round(v / major)) < 1e-6;
-      (isMajor ? majorXY : minorXY).push(v, y0, groundZ, v, y1, groundZ);
+      (isMajor ? majorXY : minorXY).push(...segment(v));
     }
-    const j0 = Math.ceil(y0 / minor);
-    const j1 = Math.floor(y1 / minor);
-    for (let j = j0; j <= j1; j++) {
-      const v = j * minor;
-      const isMajor = Math.abs(v / major - Math.round(v / major)) < 1e-6;
-      (isMajor ? majorXY : minorXY).push(x0, v, groundZ, x1, v, groundZ);
-    }
+  };
+  if (lines <= 2000) {
+    addLines(x0, x1, (v) => [v, y0, groundZ, v, y1, groundZ]);
+    addLines(y0, y1, (v) => [x0, v, groundZ, x1, v, groundZ]);
   }
   const segs = (xyz, color) => {
     const g = new BufferGeometry();
