@@ -302,24 +302,32 @@ void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
   r->flags = 0;
 }
 
-// Lane k holds ray idx[k] (k < cnt); the other lanes are off.
+// The lanes' fields Embree never writes (origin, tnear, time, mask, flags),
+// set once for all the packets of a cast.
+void init_packet(const CastJob& job, RTCRayHit16* p) {
+  for (size_t k = 0; k < 16; ++k) {
+    p->ray.org_x[k] = job.ox;
+    p->ray.org_y[k] = job.oy;
+    p->ray.org_z[k] = job.oz;
+    p->ray.tnear[k] = 0.0f;
+    p->ray.time[k] = 0.0f;
+    p->ray.mask[k] = 0xFFFFFFFFu;
+    p->ray.flags[k] = 0;
+  }
+}
+
+// Lane k holds ray idx[k] (k < cnt); the other lanes are off. The fields
+// init_packet set are left as they are (a cast only writes tfar and hit).
 void fill_packet(const CastJob& job, const size_t* idx, size_t cnt, int* valid, RTCRayHit16* p) {
   for (size_t k = 0; k < 16; ++k) {
     const bool on = k < cnt;
     valid[k] = on ? -1 : 0;
     const Eigen::Vector3f d = on ? job.dir_W(idx[k]) : Eigen::Vector3f(1, 0, 0);
-    p->ray.org_x[k] = job.ox;
-    p->ray.org_y[k] = job.oy;
-    p->ray.org_z[k] = job.oz;
-    p->ray.tnear[k] = 0.0f;
     p->ray.dir_x[k] = d.x();
     p->ray.dir_y[k] = d.y();
     p->ray.dir_z[k] = d.z();
-    p->ray.time[k] = 0.0f;
     p->ray.tfar[k] = job.tfar;
-    p->ray.mask[k] = 0xFFFFFFFFu;
     p->ray.id[k] = static_cast<unsigned>(on ? idx[k] : 0);
-    p->ray.flags[k] = 0;
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -372,6 +380,7 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
   alignas(64) int valid[16];
   size_t idx[16];
+  init_packet(*job, &p);
   auto packet = [&](size_t cnt) {
     fill_packet(*job, idx, cnt, valid, &p);
     rtcIntersect16(valid, fixed.scene, &job->ctx, &p);
