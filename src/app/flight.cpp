@@ -146,15 +146,8 @@ Status FlightLoop::plan() {
 }
 
 void FlightLoop::planned_path(const planning::Trajectory& traj) {
-  // The loop of Trajectory::sample_uniform, keeping every 10th sample.
-  const double T = traj.duration_s();
-  const double dt = 1.0 / s_.sim.control_rate_hz;
-  for (size_t k = 0;; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (t >= T - 1e-12 * std::max(1.0, T)) break;
-    if (k % 10 == 0) out_->planned_path_W_m.push_back(traj.sample(t).p_W_m);
-  }
-  out_->planned_path_W_m.push_back(traj.sample(T).p_W_m);
+  // Every 10th point of the control-rate grid, and the end.
+  for (const auto& p : traj.sample_uniform(s_.sim.control_rate_hz, 10)) out_->planned_path_W_m.push_back(p.p_W_m);
 }
 
 Status FlightLoop::build_world() {

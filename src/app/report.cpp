@@ -5,6 +5,7 @@
 #include "app/run_dir_read.hpp"
 
 #include "app/files.hpp"
+#include "app/log_file.hpp"
 #include "app/moving_view.hpp"
 #include "app/run_series.hpp"
 #include "render/plot.hpp"
@@ -209,12 +210,12 @@ bool write_run_outputs(const std::string& dir, const scenario::Scenario& s, cons
     return false;
   }
   if (!r.log_streamed) {
-    std::string csv = log_csv_header(r.diagnostic_names);
-    const size_t stride = static_cast<size_t>(std::max(1, log_stride));
-    csv.reserve(r.log.size() / stride * 330 + 330 + csv.size());
-    for (size_t i = 0; i < r.log.size(); i += stride) csv += log_csv_row(r.log[i]);
-    if (!r.log.empty() && (r.log.size() - 1) % stride != 0) csv += log_csv_row(r.log.back());
-    if (!write_file_atomic(dir + "/log.csv", csv, error)) return false;
+    // The rows kept in memory, through the same writer (and stride rule) as
+    // a streamed log.
+    LogCsvFile log(dir + "/log.csv", log_stride);
+    log.begin(r.diagnostic_names);
+    for (const LogRow& row : r.log) log.add(row);
+    if (!log.finish(error)) return false;
   }
   if (!r.obstacle_log.empty() && !write_file_atomic(dir + "/obstacles.csv", obstacles_csv(r.obstacle_log), error)) {
     return false;

@@ -110,6 +110,17 @@ TEST(Toppra, SampleUniformAt100Hz) {
   EXPECT_TRUE(traj.sample_uniform(-5.0).empty());
 }
 
+TEST(Toppra, SampleUniformKeepingEveryTenthIsEveryTenthOfTheFullGridAndTheEnd) {
+  Trajectory traj;
+  ASSERT_TRUE(plan_time_optimal({Vec3(0, 0, 2), Vec3(12, 5, 3), Vec3(20, 0, 2)}, limits(2, 1), ToppraOptions{}, &traj).ok());
+  const auto all = traj.sample_uniform(100.0);
+  const auto tenth = traj.sample_uniform(100.0, 10);
+  ASSERT_EQ(tenth.size(), (all.size() - 2) / 10 + 2);  // k = 0, 10, ... below the end, then the end
+  for (size_t i = 0; i + 1 < tenth.size(); ++i) EXPECT_EQ(tenth[i].p_W_m, all[10 * i].p_W_m) << i;
+  EXPECT_EQ(tenth.back().t_s, all.back().t_s);
+  EXPECT_EQ(traj.sample_uniform(100.0, 0).size(), all.size());  // 0 is taken as 1
+}
+
 TEST(Toppra, VelocityAndAccelerationAreDerivativesOfPosition) {
   // s(t) is sampled exactly (quadratic within an interval), so central
   // differences of the position must reproduce v and a.

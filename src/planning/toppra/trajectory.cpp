@@ -79,17 +79,18 @@ TrajectoryPoint Trajectory::sample(double t_s) const {
   return pt;
 }
 
-std::vector<TrajectoryPoint> Trajectory::sample_uniform(double rate_hz) const {
+std::vector<TrajectoryPoint> Trajectory::sample_uniform(double rate_hz, std::size_t keep_every) const {
   std::vector<TrajectoryPoint> out;
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) return out;
+  keep_every = std::max<std::size_t>(1, keep_every);
   const double T = duration_s();
   const double dt = 1.0 / rate_hz;
   const auto n = static_cast<size_t>(std::floor(T / dt));
-  out.reserve(n + 2);
+  out.reserve(n / keep_every + 2);
   for (size_t k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (t >= T - 1e-12 * std::max(1.0, T)) break;
-    out.push_back(sample(t));
+    if (k % keep_every == 0) out.push_back(sample(t));
   }
   out.push_back(sample(T));
   return out;

@@ -37,7 +37,9 @@ class Trajectory {
   TrajectoryPoint sample(double t_s) const;
   // Samples at t = k / rate_hz for k = 0, 1, ... while t < T, plus a final
   // sample exactly at T. rate_hz <= 0 (or NaN) gives an empty vector.
-  std::vector<TrajectoryPoint> sample_uniform(double rate_hz) const;
+  // keep_every > 1 keeps only the samples k = 0, keep_every, 2 keep_every, ...
+  // of that grid (and still the end point).
+  std::vector<TrajectoryPoint> sample_uniform(double rate_hz, std::size_t keep_every = 1) const;
 
   const CubicSplinePath& path() const { return path_; }
   // Length of the path parameter range, path().length_m() (chord-length
