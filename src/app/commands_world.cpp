@@ -46,13 +46,10 @@ int cmd_scan(const ScanArgs& a) {
   if (!load(a.scenario, a.overrides, &s)) return 2;
   const Vec3& at = a.at;
   const std::string& dir = a.out;
-  scenario::Scenario blind = s;
-  blind.sim.raycaster = scenario::RayCasterKind::kEmbree;  // no physics world here
-  std::unique_ptr<Sensing> sensing;
-  if (Status st = Sensing::create(blind, nullptr, &sensing); !st.ok()) return bad_input(s.path + ": " + st.message);
-  const Mat3 R = Eigen::AngleAxisd(a.yaw, Vec3::UnitZ()).toRotationMatrix();
-  const auto& obstacles = sensing->scan(at, R, 0.0);  // the world at t = 0
-  const sim::LidarScan& scan = sensing->last_scan();
+  LevelScan level;
+  if (Status st = level_scan(s, at, a.yaw, &level); !st.ok()) return bad_input(st.message);
+  const sim::LidarScan& scan = level.scan;
+  const auto& obstacles = level.obstacles;
   std::string err;
   if (!make_dirs(dir, &err)) return bad_input("apfsim scan: --out " + err);
   if (Status st = sim::write_pcd(dir + "/cloud.pcd", scan.points_W_m); !st.ok()) {

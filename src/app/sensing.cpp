@@ -50,4 +50,17 @@ const std::vector<PerceivedObstacle>& Sensing::scan(const Vec3& p_W_m, const Mat
   return obstacles_;
 }
 
+Status level_scan(const scenario::Scenario& s, const Vec3& at_W_m, double yaw_rad, LevelScan* out) {
+  scenario::Scenario blind = s;
+  blind.sim.raycaster = scenario::RayCasterKind::kEmbree;  // no physics world here
+  std::unique_ptr<Sensing> sensing;
+  if (Status st = Sensing::create(blind, nullptr, &sensing); !st.ok()) {
+    return Status::Error(st.code, s.path + ": " + st.message);
+  }
+  const Mat3 R = Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()).toRotationMatrix();
+  out->obstacles = sensing->scan(at_W_m, R, 0.0);  // the world at t = 0
+  out->scan = sensing->last_scan();
+  return Status::Ok();
+}
+
 }  // namespace apfsim::app

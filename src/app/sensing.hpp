@@ -44,4 +44,14 @@ class Sensing {
   perception::ClusterTracker tracker_;
 };
 
+// `apfsim scan` (and apfsim.scan in Python): one scan from a level sensor
+// at at_W_m with heading yaw_rad, against the world at t = 0, with the
+// Embree caster (no physics world is built). Fails with "<file>: <problem>"
+// when the scenario's sensing cannot be built.
+struct LevelScan {
+  sim::LidarScan scan;
+  std::vector<PerceivedObstacle> obstacles;
+};
+Status level_scan(const scenario::Scenario& s, const Vec3& at_W_m, double yaw_rad, LevelScan* out);
+
 }  // namespace apfsim::app

@@ -228,17 +228,15 @@ py::tuple run(const scenario::Scenario& s, const std::string& method, const std:
 
 py::tuple scan(const scenario::Scenario& s, const Vec3& at, double yaw_rad) {
   if (!at.allFinite() || !std::isfinite(yaw_rad)) throw py::value_error("scan: at and yaw must be finite");
-  scenario::Scenario blind = s;
-  blind.sim.raycaster = scenario::RayCasterKind::kEmbree;  // no physics world here (as `apfsim scan`)
-  std::unique_ptr<app::Sensing> sensing;
-  if (Status st = app::Sensing::create(blind, nullptr, &sensing); !st.ok()) raise(scenario_error(), s.path + ": " + st.message);
-  std::vector<PerceivedObstacle> obstacles;
+  app::LevelScan level;
+  Status st;
   {
     py::gil_scoped_release nogil;
-    const Mat3 R = Eigen::AngleAxisd(yaw_rad, Vec3::UnitZ()).toRotationMatrix();
-    obstacles = sensing->scan(at, R, 0.0);  // the world at t = 0
+    st = app::level_scan(s, at, yaw_rad, &level);  // as `apfsim scan`
   }
-  const auto& pts = sensing->last_scan().points_W_m;
+  if (!st.ok()) raise(scenario_error(), st.message);
+  const std::vector<PerceivedObstacle>& obstacles = level.obstacles;
+  const auto& pts = level.scan.points_W_m;
   py::array_t<double> points({static_cast<py::ssize_t>(pts.size()), static_cast<py::ssize_t>(3)});
   auto r = points.mutable_unchecked<2>();
   for (size_t i = 0; i < pts.size(); ++i) {
