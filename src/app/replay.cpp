@@ -140,20 +140,18 @@ long scan_index(const std::string& name) {
   return std::stol(digits);
 }
 
-// The scan count summary.json gives, or -1.
-long summary_scans(const std::string& dir) {
-  Json j;
-  if (read_json_file(dir + "/summary.json", &j) != JsonRead::kOk || !j.is_object()) return -1;
-  const auto it = j.find("scans");
-  return it != j.end() && it->is_number_integer() ? it->get<long>() : -1;
+// The scan count a summary.json gives, or -1.
+long summary_scans(const Json& summary) {
+  if (!summary.is_object()) return -1;
+  const auto it = summary.find("scans");
+  return it != summary.end() && it->is_number_integer() ? it->get<long>() : -1;
 }
 
 // The scan files of DIR/clouds by index: those of this run only (k below
-// summary.json's scan count, when it gives one: a directory flown into
+// the run's scan count `count`, when known (>= 0): a directory flown into
 // again keeps an earlier run's higher-numbered files).
-std::map<long, std::string> saved_scans(const std::string& dir) {
+std::map<long, std::string> saved_scans(const std::string& dir, long count) {
   std::map<long, std::string> scans;
-  const long count = summary_scans(dir);
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir + "/clouds", ec)) {
     const long k = scan_index(e.path().filename().string());
@@ -162,20 +160,21 @@ std::map<long, std::string> saved_scans(const std::string& dir) {
   return scans;
 }
 
-// When the last scan was taken: summary.json's scan count at the sensor's
-// rate (scan k is at k / rate), else the end of the log.
-double last_scan_time(const std::string& dir, const scenario::Scenario& s, const viewer::ReplayLog& log) {
-  const long count = summary_scans(dir);
+// When the last scan was taken: the run's scan count (`count`, from
+// summary.json) at the sensor's rate (scan k is at k / rate), else the end
+// of the log.
+double last_scan_time(long count, const scenario::Scenario& s, const viewer::ReplayLog& log) {
   if (count > 0) return static_cast<double>(count - 1) / s.sensor.rate_hz;
   return log.t_s.empty() ? 0.0 : log.t_s.back();
 }
 
 // --save-clouds scans at kCloudRate_hz (the first of each period), or the
 // last scan (last_scan.pcd), subsampled within the page's point budget.
-bool replay_clouds(const std::string& dir, const scenario::Scenario& s, const viewer::ReplayLog& log,
+// `scans`: the run's scan count (summary.json), or -1 when unknown.
+bool replay_clouds(const std::string& dir, const scenario::Scenario& s, const viewer::ReplayLog& log, long scans,
                    std::size_t point_budget, viewer::ReplayClouds* out, std::string* error) {
   const double ground_z = s.ground ? s.perception.ground_height_m : -1e300;
-  const std::map<long, std::string> files = saved_scans(dir);
+  const std::map<long, std::string> files = saved_scans(dir, scans);
   std::vector<std::pair<double, std::string>> chosen;  // (t, path)
   const long every = std::max<long>(1, std::lround(s.sensor.rate_hz / viewer::kCloudRate_hz));
   for (const auto& [k, path] : files) {
@@ -185,7 +184,7 @@ bool replay_clouds(const std::string& dir, const scenario::Scenario& s, const vi
     out->source = "saved";
   } else if (exists(dir + "/last_scan.pcd")) {
     out->source = "last";
-    chosen.emplace_back(last_scan_time(dir, s, log), dir + "/last_scan.pcd");
+    chosen.emplace_back(last_scan_time(scans, s, log), dir + "/last_scan.pcd");
   } else {
     out->source = "none";
     out->note = "no scan saved (run with --save-clouds for every scan)";
@@ -265,12 +264,15 @@ bool read_replay_run(const std::string& run_dir, const std::string& name, const 
   viewer::ReplayRun run;
   run.name = name;
   run.color = color;
-  run.method = read_run_label(run_dir + "/summary.json").method;
+  // summary.json, read and parsed once: the page embeds its text; the
+  // method and the scan count come from it.
   read_text(run_dir + "/summary.json", &run.summary_json);
+  const Json summary = Json::parse(run.summary_json, nullptr, /*allow_exceptions=*/false);
+  run.method = run_label_of(summary).method;
   if (!replay_log(run_dir + "/log.csv", &run.log, error)) return false;
   run.planned_W_m = planned_points(s);
   if (!read_plans(run_dir + "/plans.csv", &run.replans_W_m, error)) return false;
-  if (!replay_clouds(run_dir, s, run.log, point_budget, &run.clouds, error)) return false;
+  if (!replay_clouds(run_dir, s, run.log, summary_scans(summary), point_budget, &run.clouds, error)) return false;
   if (doc->runs.empty()) {
     doc->title = s.name;
     doc->world = s.world();

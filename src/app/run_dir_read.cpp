@@ -108,17 +108,22 @@ double log_row_spacing_s(const std::string& path) {
   return rows == 2 && std::isfinite(dt) && dt > 0.0 ? dt : 0.0;
 }
 
-RunLabel read_run_label(const std::string& summary_path) {
+RunLabel run_label_of(const Json& summary) {
   RunLabel r;
-  Json j;
-  if (read_json_file(summary_path, &j) != JsonRead::kOk || !j.is_object()) return r;
+  if (!summary.is_object()) return r;
   auto field = [&](const char* key, std::string* out) {
-    const auto it = j.find(key);
-    if (it != j.end() && it->is_string()) *out = it->get<std::string>();
+    const auto it = summary.find(key);
+    if (it != summary.end() && it->is_string()) *out = it->get<std::string>();
   };
   field("method", &r.method);
   field("status", &r.status);
   return r;
+}
+
+RunLabel read_run_label(const std::string& summary_path) {
+  Json j;
+  if (read_json_file(summary_path, &j) != JsonRead::kOk) return RunLabel{};
+  return run_label_of(j);
 }
 
 std::vector<Vec3> planned_points(const scenario::Scenario& s) {

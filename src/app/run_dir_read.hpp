@@ -3,6 +3,7 @@
 // `apfsim view` (replay.hpp) draw from these, never from the flight.
 #pragma once
 
+#include "app/json_io.hpp"
 #include "app/run_series.hpp"
 #include "scenario/scenario.hpp"
 
@@ -26,6 +27,8 @@ struct RunLabel {
   std::string method = "?", status = "?";
 };
 RunLabel read_run_label(const std::string& summary_path);
+// The same of a summary already parsed (anything but an object gives "?").
+RunLabel run_label_of(const Json& summary);
 
 // The scenario's first plan (TOPP-RA), sampled at 10 Hz; empty if it
 // cannot be planned.
