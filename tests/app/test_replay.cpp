@@ -40,6 +40,11 @@ TEST(ReadSeries, AtStrideFiveItKeepsEveryFifthRowOfAHundredHertzLogAndTheLast) {
   EXPECT_EQ(all.size(), 104u);
 }
 
+// `apfsim run` of tests/app/scenarios/free_3d.yaml into dir, with options.
+CliResult run_free_3d(const std::string& dir, const std::string& options) {
+  return run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + dir + options);
+}
+
 Json page_data(const std::string& page) {
   const std::string html = slurp(page);
   const std::string open = "<script type=\"application/json\" id=\"apfsim-data\">";
@@ -70,8 +75,7 @@ TEST(View, GivenADirectoryWithNoRunThenExit2AndOneLineNamingIt) {
 TEST(View, ARunWritesItsReplayAndViewWritesTheSamePageAgain) {
   if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
   const std::string d = fresh_dir("free_run");
-  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                              " --image-size 320x240");
+  const CliResult r = run_free_3d(d, " --image-size 320x240");
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_TRUE(fs::exists(d + "/replay.html"));
   ASSERT_TRUE(fs::exists(d + "/last_scan.pcd"));
@@ -95,8 +99,7 @@ TEST(View, ARunWritesItsReplayAndViewWritesTheSamePageAgain) {
 TEST(View, SavedCloudsAreTheScansAtTwoHertzSubsampled) {
   if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
   const std::string d = fresh_dir("free_clouds");
-  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                              " --no-render --save-clouds");
+  const CliResult r = run_free_3d(d, " --no-render --save-clouds");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(d + "/replay.html"));
   ASSERT_EQ(run_cli("view " + d).code, 0);
@@ -116,11 +119,10 @@ TEST(View, SavedCloudsAreTheScansAtTwoHertzSubsampled) {
 
 TEST(View, ARunIntoADirectoryFlownBeforeLeavesNoneOfTheEarlierRunsScansOrPages) {
   const std::string d = fresh_dir("reused");
-  const std::string sc = std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml";
-  ASSERT_EQ(run_cli("run " + sc + " --out " + d + " --save-clouds --image-size 320x240").code, 0);
+  ASSERT_EQ(run_free_3d(d, " --save-clouds --image-size 320x240").code, 0);
   ASSERT_TRUE(fs::exists(d + "/clouds/scan_00000.pcd"));
   std::ofstream(d + "/notes.txt") << "mine";
-  ASSERT_EQ(run_cli("run " + sc + " --out " + d + " --no-render").code, 0);
+  ASSERT_EQ(run_free_3d(d, " --no-render").code, 0);
   EXPECT_FALSE(fs::exists(d + "/clouds/scan_00000.pcd"));
   for (const char* f : {"replay.html", "last_scan.pcd", "scene.png", "xy.png", "forces.png"}) {
     EXPECT_FALSE(fs::exists(d + "/" + f)) << f;
@@ -131,8 +133,7 @@ TEST(View, ARunIntoADirectoryFlownBeforeLeavesNoneOfTheEarlierRunsScansOrPages) 
 
 TEST(View, GivenALogWithOnlyItsHeaderThenExit2NamingIt) {
   const std::string d = fresh_dir("header_only");
-  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                              " --no-render");
+  const CliResult r = run_free_3d(d, " --no-render");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string log = slurp(d + "/log.csv");
   std::ofstream(d + "/log.csv") << log.substr(0, log.find('\n') + 1);
@@ -143,9 +144,7 @@ TEST(View, GivenALogWithOnlyItsHeaderThenExit2NamingIt) {
 
 TEST(View, GivenAnObstaclesCsvNamingNoObstacleThenExit2NamingTheLine) {
   const std::string d = fresh_dir("bad_tracks");
-  ASSERT_EQ(run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                    " --no-render").code,
-            0);
+  ASSERT_EQ(run_free_3d(d, " --no-render").code, 0);
   std::ofstream(d + "/obstacles.csv") << "t_s,obstacle,x_m,y_m,z_m\n0.00,7,1,2,3\n";
   const CliResult v = run_cli("view " + d);
   EXPECT_EQ(v.code, 2);
@@ -155,9 +154,7 @@ TEST(View, GivenAnObstaclesCsvNamingNoObstacleThenExit2NamingTheLine) {
 TEST(View, ALogAtFiftyHertzIsKeptAtItsOwnRateDividedByAWholeNumber) {
   if (!viewer::viewer_available()) GTEST_SKIP() << "built with APFSIM_VIEWER=OFF";
   const std::string d = fresh_dir("log50");
-  ASSERT_EQ(run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                    " --no-render --log-rate 50").code,
-            0);
+  ASSERT_EQ(run_free_3d(d, " --no-render --log-rate 50").code, 0);
   ASSERT_EQ(run_cli("view " + d + "/").code, 0);  // a trailing slash is the same directory
   const Json j = page_data(d + "/replay.html");
   ASSERT_TRUE(j.is_object());
@@ -198,8 +195,7 @@ TEST(View, ACompareWithMovingObstaclesTracksThemOverTheLongerFlight) {
 
 TEST(View, NoRenderWritesNoReplayNorLastScan) {
   const std::string d = fresh_dir("free_norender");
-  const CliResult r = run_cli("run " + std::string(APFSIM_SOURCE_DIR) + "/tests/app/scenarios/free_3d.yaml --out " + d +
-                              " --no-render");
+  const CliResult r = run_free_3d(d, " --no-render");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(fs::exists(d + "/replay.html"));
   EXPECT_FALSE(fs::exists(d + "/last_scan.pcd"));
