@@ -28,27 +28,58 @@ inline float dist2_flann(const float* a, const float* b) {
 }
 
 // LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.
+// The histograms of every digit come from one read of the keys. Points of a
+// scan come in runs of one cell, so both loops keep the current bucket's
+// count in a register while its digit repeats: an increment in memory per
+// key would wait on the one before it for every key of a run.
 void radix_sort(std::vector<std::uint64_t>* keys, std::vector<int>* values, int bits) {
   constexpr int kDigit = 11;
-  constexpr size_t kBuckets = size_t{1} << kDigit;
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << kDigit) - 1;
   const size_t n = keys->size();
+  if (n == 0 || bits <= 0) return;
+  const int passes = (bits + kDigit - 1) / kDigit;
+  std::vector<std::uint32_t> count(static_cast<size_t>(passes) << kDigit, 0);
+  for (int d = 0; d < passes; ++d) {
+    std::uint32_t* c = &count[static_cast<size_t>(d) << kDigit];
+    const int shift = d * kDigit;
+    std::uint64_t run_digit = ((*keys)[0] >> shift) & kMask;
+    std::uint32_t run = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const std::uint64_t digit = ((*keys)[i] >> shift) & kMask;
+      if (digit != run_digit) {
+        c[run_digit] += run;
+        run_digit = digit;
+        run = 0;
+      }
+      ++run;
+    }
+    c[run_digit] += run;
+  }
   std::vector<std::uint64_t> k2(n);
   std::vector<int> v2(n);
-  std::vector<size_t> count(kBuckets);
-  for (int shift = 0; shift < bits; shift += kDigit) {
-    std::fill(count.begin(), count.end(), 0);
-    for (size_t i = 0; i < n; ++i) ++count[((*keys)[i] >> shift) & (kBuckets - 1)];
-    size_t sum = 0;
-    for (auto& c : count) {
-      const size_t t = c;
-      c = sum;
+  for (int d = 0; d < passes; ++d) {
+    std::uint32_t* c = &count[static_cast<size_t>(d) << kDigit];
+    std::uint32_t sum = 0;
+    for (size_t b = 0; b <= kMask; ++b) {
+      const std::uint32_t t = c[b];
+      c[b] = sum;
       sum += t;
     }
+    const int shift = d * kDigit;
+    const std::uint64_t* k = keys->data();
+    const int* v = values->data();
+    std::uint64_t run_digit = (k[0] >> shift) & kMask;
+    std::uint32_t at = c[run_digit];
     for (size_t i = 0; i < n; ++i) {
-      const size_t b = ((*keys)[i] >> shift) & (kBuckets - 1);
-      k2[count[b]] = (*keys)[i];
-      v2[count[b]] = (*values)[i];
-      ++count[b];
+      const std::uint64_t digit = (k[i] >> shift) & kMask;
+      if (digit != run_digit) {
+        c[run_digit] = at;
+        run_digit = digit;
+        at = c[digit];
+      }
+      k2[at] = k[i];
+      v2[at] = v[i];
+      ++at;
     }
     keys->swap(k2);
     values->swap(v2);
@@ -101,19 +132,26 @@ std::vector<std::vector<int>> collect(size_t n, size_t labels, LabelOf label_of,
 bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int pad, std::vector<std::uint64_t>* keys,
                std::vector<int>* order, std::array<std::uint64_t, 3>* dims_out = nullptr) {
   const size_t n = points.size();
-  std::vector<std::array<std::int64_t, 3>> cell(n);
-  std::array<std::int64_t, 3> lo{}, hi{};
-  lo.fill(std::numeric_limits<std::int64_t>::max());
-  hi.fill(std::numeric_limits<std::int64_t>::min());
+  // Cells per axis (|c| < 1e9 fits 32 bits), then their bounds.
+  std::array<std::vector<std::int32_t>, 3> cell;
+  for (auto& c : cell) c.resize(n);
   for (size_t i = 0; i < n; ++i) {
     for (size_t k = 0; k < 3; ++k) {
-      const double c = std::floor(static_cast<double>(points[i][static_cast<int>(k)]) * inv_cell);
-      // Bounded so that the rounding of p * inv_cell stays below 1e-7 cells.
-      if (!(std::abs(c) < 1.0e9)) return false;
-      cell[i][k] = static_cast<std::int64_t>(c);
-      lo[k] = std::min(lo[k], cell[i][k]);
-      hi[k] = std::max(hi[k], cell[i][k]);
+      const double x = static_cast<double>(points[i][static_cast<int>(k)]) * inv_cell;
+      // floor(x) in (-1e9, 1e9), or give up: bounded so that the rounding of
+      // p * inv_cell stays below 1e-7 cells.
+      if (!(x >= -999999999.0 && x < 1.0e9)) return false;
+      // floor by truncation, one down for negative non-integers (exact here).
+      std::int32_t c = static_cast<std::int32_t>(x);
+      if (static_cast<double>(c) > x) --c;
+      cell[k][i] = c;
     }
+  }
+  std::array<std::int64_t, 3> lo{}, hi{};
+  for (size_t k = 0; k < 3; ++k) {
+    const auto mm = std::minmax_element(cell[k].begin(), cell[k].end());
+    lo[k] = n == 0 ? 0 : *mm.first;
+    hi[k] = n == 0 ? 0 : *mm.second;
   }
   std::array<std::uint64_t, 3> dims{};
   double total = 1.0;
@@ -131,7 +169,7 @@ bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int 
   order->resize(n);
   for (size_t i = 0; i < n; ++i) {
     std::array<std::uint64_t, 3> c{};
-    for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(cell[i][k] - lo[k] + pad);
+    for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(cell[k][i] - lo[k] + pad);
     (*keys)[i] = c[0] + X * c[1] + XY * c[2];
     (*order)[i] = static_cast<int>(i);
   }
@@ -312,7 +350,10 @@ bool fast_clusters(const std::vector<Eigen::Vector3f>& points, float tol_f, size
   const CellJoiner try_join{grid, uf, r2, far2, near2};
   join_neighbour_cells(grid, neighbour_row_offsets(X, XY), try_join);
 
-  *out = collect(n, grid.cell_key.size(), [&](size_t i) { return uf.find(grid.cell_of_point[i]); }, min_points,
+  const size_t cells = grid.cell_key.size();
+  std::vector<int> root(cells);
+  for (size_t c = 0; c < cells; ++c) root[c] = uf.find(static_cast<int>(c));
+  *out = collect(n, cells, [&](size_t i) { return root[static_cast<size_t>(grid.cell_of_point[i])]; }, min_points,
                  max_points);
   return true;
 }

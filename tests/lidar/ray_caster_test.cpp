@@ -153,6 +153,33 @@ TEST_P(CasterTest, MeshAndGround) {
   EXPECT_EQ(h.object[2], kNoHit);  // sky
 }
 
+// The ground is the plane z = 0 within 1000 m of its centre (Embree meets it
+// in closed form, outside its BVH): a ray through the square's inside hits
+// it at h / sin(e), one that would meet the plane beyond the square's edge
+// misses, and an obstacle in front of the ground is the hit.
+TEST_P(CasterTest, GroundIsThePlaneWithinItsSquareBehindAnyObstacle) {
+  WorldGeometry g;
+  g.ground = true;
+  g.ground_centre_W_m = Vec3(-500, 0, 0);  // square x in [-1500, 500], y in [-1000, 1000]
+  g.obstacles.push_back(box(Vec3(2, 2, 2), pose(Vec3(490, 10, 1))));  // faces x = 489, top z = 2
+  build(g);
+  const RayHits h = cast(Vec3(495, 0, 2), {Vec3(1, 0, -0.5), Vec3(1, 0, -0.1), Vec3(-1, 0, -0.1), Vec3(-6, 10, -1),
+                                            Vec3(-5, 10, -3)});
+  EXPECT_EQ(h.object[0], kHitGround);  // z = 0 at x = 499
+  EXPECT_NEAR(h.range_m[0], 4.0 * std::sqrt(1.25), tolerance(GetParam()));
+  EXPECT_EQ(h.object[1], kNoHit);  // the plane at x = 515, outside the square
+  EXPECT_EQ(h.object[2], kHitGround);  // z = 0 at x = 475
+  EXPECT_NEAR(h.range_m[2], 20.0 * std::sqrt(1.01), tolerance(GetParam()));
+  // Towards the box (along d = (-6, 10, -1)): its face y = 9 at 0.9 d
+  // (x = 489.6, z = 1.1), before the ground at 2 d.
+  EXPECT_EQ(h.object[3], 0);
+  EXPECT_NEAR(h.range_m[3], 0.9 * std::sqrt(137.0), tolerance(GetParam()));
+  // Steeper, d = (-5, 10, -3): the ground at 2/3 d (x = 491.7, y = 6.7)
+  // comes before the box.
+  EXPECT_EQ(h.object[4], kHitGround);
+  EXPECT_NEAR(h.range_m[4], 2.0 / 3.0 * std::sqrt(25.0 + 100.0 + 9.0), tolerance(GetParam()));
+}
+
 TEST_P(CasterTest, RangeLimit) {
   WorldGeometry g;
   g.ground = false;

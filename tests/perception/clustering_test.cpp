@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
 #include <random>
 
 namespace apfsim::perception {
@@ -150,6 +154,50 @@ TEST_P(ClusteringTest, VoxelFilterReplacesCellsByCentroids) {
   const auto obs = cluster(c, Vec3::Zero(), cfg, GetParam());
   ASSERT_EQ(obs.size(), 1u);
   EXPECT_EQ(obs[0].points, 2);
+}
+
+// The voxel filter against a slow obvious reference: std::floor of p / voxel
+// per axis, std::map from cell to (first index, double sum, count), cells in
+// order of their first point. Clouds straddle the origin, and a third of the
+// points sit exactly on a cell boundary.
+TEST(VoxelFilter, MatchesAStdFloorAndMapReferenceAcrossTheOrigin) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(-3.0, 3.0);
+    const double voxel = std::vector<double>{0.2, 0.1, 0.25, 0.3, 1.0}[seed % 5];
+    Cloud c;
+    for (int i = 0; i < 2000; ++i) {
+      Eigen::Vector3f p(static_cast<float>(U(rng)), static_cast<float>(U(rng)), static_cast<float>(U(rng)));
+      if (i % 3 == 0) p.x() = static_cast<float>(std::round(p.x() / voxel) * voxel);
+      c.push_back(p);
+    }
+    ClusteringConfig cfg;
+    cfg.ground_removal = false;
+    cfg.voxel_m = voxel;
+    const Cloud got = preprocess(c, cfg);
+
+    struct Acc {
+      size_t first;
+      Vec3 sum;
+      int n;
+    };
+    std::map<std::array<double, 3>, Acc> cells;
+    for (size_t i = 0; i < c.size(); ++i) {
+      std::array<double, 3> key{};
+      for (int k = 0; k < 3; ++k) key[static_cast<size_t>(k)] = std::floor(static_cast<double>(c[i][k]) * (1.0 / voxel));
+      auto it = cells.emplace(key, Acc{i, Vec3::Zero(), 0}).first;
+      it->second.sum += c[i].cast<double>();
+      ++it->second.n;
+    }
+    std::vector<Acc> order;
+    for (const auto& kv : cells) order.push_back(kv.second);
+    std::sort(order.begin(), order.end(), [](const Acc& a, const Acc& b) { return a.first < b.first; });
+    ASSERT_EQ(got.size(), order.size()) << "seed " << seed;
+    for (size_t v = 0; v < order.size(); ++v) {
+      const Eigen::Vector3f want = (order[v].sum / static_cast<double>(order[v].n)).cast<float>();
+      ASSERT_EQ(got[v], want) << "seed " << seed << " voxel " << v;
+    }
+  }
 }
 
 TEST_P(ClusteringTest, NonFinitePointsAreRemoved) {

@@ -120,6 +120,33 @@ TEST_F(ClusteringOracle, LatticeCloudsWithDistanceTies) {
   }
 }
 
+TEST_F(ClusteringOracle, LatticesAcrossTheOriginWithPointsOnCellBoundaries) {
+  // Lattices from -10 to +9 spacings on each axis, spacing a multiple of the
+  // fast grid's cell or of the tolerance, so that many points sit exactly on
+  // (or a rounding from) cell boundaries on both sides of zero, where the
+  // cell index is floor(p / cell) of a negative number.
+  for (std::uint64_t seed = 300; seed < 320; ++seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    const double tol = std::vector<double>{1.0, 0.5, 0.3, 0.25}[seed % 4];
+    const double cell = tol / std::sqrt(3.0) * (1.0 - 1e-4);
+    const double spacing = seed % 2 == 0 ? cell : 0.5 * tol;
+    const double fill = 0.1 + 0.2 * U(rng);  // below percolation: many components
+    Cloud c;
+    for (int i = -10; i < 10; ++i) {
+      for (int j = -10; j < 10; ++j) {
+        for (int k = -4; k < 4; ++k) {
+          if (U(rng) < fill) {
+            c.emplace_back(static_cast<float>(i * spacing), static_cast<float>(j * spacing),
+                           static_cast<float>(k * spacing));
+          }
+        }
+      }
+    }
+    expect_same_partition(c, tol, 1, 1000000, "lattice across the origin, seed " + std::to_string(seed));
+  }
+}
+
 TEST_F(ClusteringOracle, SimulatedLidarScans) {
   const WorldGeometry g = testing::mixed_world(11);
   auto lidar = sim::Lidar(sim::LidarConfig{}, std::make_shared<sim::EmbreeRayCaster>(g));

@@ -49,6 +49,22 @@ void write_vertices(const Eigen::Isometry3d& X_WS, const std::vector<Vec3>& vert
   }
 }
 
+// The ground is not in the BVH: a ray meets the plane in closed form
+// (prepare_rays) and the cast then only looks for obstacles nearer than that.
+// The plane and its square are in the scene's float frame [m].
+struct GroundPlane {
+  bool on = false;
+  float z = 0.0f;
+  float x_lo = 0.0f, x_hi = 0.0f, y_lo = 0.0f, y_hi = 0.0f;
+};
+
+// One scan's rays in the scene frame, worked out before any is cast (one
+// sequential pass): world directions and each ray's tfar (range_max, or
+// where it meets the ground).
+struct RaySoA {
+  std::vector<float> dx, dy, dz, tfar;
+};
+
 struct CastJob;
 
 // One Embree scene and what its hits mean.
@@ -72,7 +88,7 @@ struct EmbreeRayCaster::Impl {
     return X_W;
   }
   std::string last_error;
-  // Static obstacles and the ground: built once, never modified.
+  // Static obstacles: built once, never modified.
   EmbreeLayer fixed;
   // Moving obstacles (motion.moving()), re-placed by set_time: a dynamic
   // scene of refitted triangle meshes and one user geometry. With no moving
@@ -88,6 +104,7 @@ struct EmbreeRayCaster::Impl {
   std::vector<Shape> moving_analytic_pose;  // parallel to moving.analytic
   double time_s = 0.0;                      // moving obstacles are at their pose at this time
   std::vector<RTCRayHit> stream;            // scratch for kStream
+  RaySoA rays;                              // scratch: the cast's rays
 
   ~Impl() {
     if (moving.scene) rtcReleaseScene(moving.scene);
@@ -136,20 +153,17 @@ struct EmbreeRayCaster::Impl {
     return g;
   }
 
-  void add_ground(const Vec3& centre_W_m) {
-    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_QUAD);
-    auto* v = static_cast<float*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), 4));
+  GroundPlane ground;
+
+  void set_ground(const Vec3& centre_W_m) {
     const double e = 1000.0;
-    const double cx = centre_W_m.x() - origin_W_m.x(), cy = centre_W_m.y() - origin_W_m.y(), z = -origin_W_m.z();
-    auto f = [](double a) { return static_cast<float>(a); };
-    const float quad[12] = {f(cx - e), f(cy - e), f(z), f(cx + e), f(cy - e), f(z),
-                            f(cx + e), f(cy + e), f(z), f(cx - e), f(cy + e), f(z)};
-    std::copy(quad, quad + 12, v);
-    auto* idx = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT4, 4 * sizeof(unsigned), 1));
-    for (unsigned k = 0; k < 4; ++k) idx[k] = k;
-    attach(&fixed, g, kHitGround);
+    const double cx = centre_W_m.x() - origin_W_m.x(), cy = centre_W_m.y() - origin_W_m.y();
+    ground.on = true;
+    ground.z = static_cast<float>(-origin_W_m.z());
+    ground.x_lo = static_cast<float>(cx - e);
+    ground.x_hi = static_cast<float>(cx + e);
+    ground.y_lo = static_cast<float>(cy - e);
+    ground.y_hi = static_cast<float>(cy + e);
   }
 
   // Obstacle `object` at pose X_WS into `layer`; moving ones are remembered
@@ -241,7 +255,7 @@ EmbreeRayCaster::EmbreeRayCaster(const WorldGeometry& geometry, Mode mode, const
   }
   m.check("scene creation");
 
-  if (geometry.ground) m.add_ground(geometry.ground_centre_W_m);
+  if (geometry.ground) m.set_ground(geometry.ground_centre_W_m);
   for (size_t i = 0; i < geometry.obstacles.size(); ++i) {
     const Shape& s = geometry.obstacles[i];
     const bool moving = s.motion.moving();
@@ -274,9 +288,10 @@ struct CastJob {
   float ox = 0.0f, oy = 0.0f, oz = 0.0f;  // origin, world, m
   float tfar = 0.0f;                      // range_max, m
   size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
+  GroundPlane ground;
+  const RaySoA* rays = nullptr;           // prepare_rays' output
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
-  Eigen::Vector3f dir_W(size_t i) const { return R_WS * (*dirs_S)[i].cast<float>(); }
 };
 
 // A hit (geom valid) of ray i in `layer` at distance t (m) into out.
@@ -286,17 +301,57 @@ inline void record(const EmbreeLayer& layer, RayHits* out, size_t i, unsigned ge
   out->object[i] = layer.object(geom, prim);
 }
 
+// Where a ray from the job's origin along d meets the ground square, if
+// at t <= job.tfar; else job.tfar.
+inline float ground_t(const CastJob& job, const Eigen::Vector3f& d, bool* hit) {
+  const GroundPlane& g = job.ground;
+  *hit = false;
+  if (!g.on || d.z() == 0.0f) return job.tfar;
+  const float t = (g.z - job.oz) / d.z();
+  if (!(t >= 0.0f && t <= job.tfar)) return job.tfar;
+  const float x = job.ox + t * d.x();
+  const float y = job.oy + t * d.y();
+  if (!(x >= g.x_lo && x <= g.x_hi && y >= g.y_lo && y <= g.y_hi)) return job.tfar;
+  *hit = true;
+  return t;
+}
+
+// Every ray's world direction and tfar into *rays, and out (resized) to the
+// ground hit or a miss: an obstacle hit nearer than tfar overwrites it. All
+// modes cast these same floats, so they stay bit-identical.
+void prepare_rays(const CastJob& job, RaySoA* rays) {
+  const std::vector<Vec3>& dirs_S = *job.dirs_S;
+  const size_t n = dirs_S.size();
+  rays->dx.resize(n);
+  rays->dy.resize(n);
+  rays->dz.resize(n);
+  rays->tfar.resize(n);
+  job.out->range_m.resize(n);
+  job.out->object.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f d = job.R_WS * dirs_S[i].cast<float>();
+    bool ground = false;
+    const float t = ground_t(job, d, &ground);
+    rays->dx[i] = d.x();
+    rays->dy[i] = d.y();
+    rays->dz[i] = d.z();
+    rays->tfar[i] = t;
+    job.out->range_m[i] = ground ? t : std::numeric_limits<float>::infinity();
+    job.out->object[i] = ground ? kHitGround : kNoHit;
+  }
+}
+
 void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
-  const Eigen::Vector3f d = job.dir_W(i);
+  const RaySoA& rays = *job.rays;
   r->org_x = job.ox;
   r->org_y = job.oy;
   r->org_z = job.oz;
   r->tnear = 0.0f;
-  r->dir_x = d.x();
-  r->dir_y = d.y();
-  r->dir_z = d.z();
+  r->dir_x = rays.dx[i];
+  r->dir_y = rays.dy[i];
+  r->dir_z = rays.dz[i];
   r->time = 0.0f;
-  r->tfar = job.tfar;
+  r->tfar = rays.tfar[i];
   r->mask = 0xFFFFFFFFu;
   r->id = static_cast<unsigned>(i);
   r->flags = 0;
@@ -319,15 +374,16 @@ void init_packet(const CastJob& job, RTCRayHit16* p) {
 // Lane k holds ray idx[k] (k < cnt); the other lanes are off. The fields
 // init_packet set are left as they are (a cast only writes tfar and hit).
 void fill_packet(const CastJob& job, const size_t* idx, size_t cnt, int* valid, RTCRayHit16* p) {
+  const RaySoA& rays = *job.rays;
   for (size_t k = 0; k < 16; ++k) {
     const bool on = k < cnt;
+    const size_t i = on ? idx[k] : 0;
     valid[k] = on ? -1 : 0;
-    const Eigen::Vector3f d = on ? job.dir_W(idx[k]) : Eigen::Vector3f(1, 0, 0);
-    p->ray.dir_x[k] = d.x();
-    p->ray.dir_y[k] = d.y();
-    p->ray.dir_z[k] = d.z();
-    p->ray.tfar[k] = job.tfar;
-    p->ray.id[k] = static_cast<unsigned>(on ? idx[k] : 0);
+    p->ray.dir_x[k] = on ? rays.dx[i] : 1.0f;
+    p->ray.dir_y[k] = on ? rays.dy[i] : 0.0f;
+    p->ray.dir_z[k] = on ? rays.dz[i] : 0.0f;
+    p->ray.tfar[k] = on ? rays.tfar[i] : job.tfar;
+    p->ray.id[k] = static_cast<unsigned>(i);
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
@@ -417,9 +473,6 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
 
 void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
                            double range_max_m, RayHits* out) {
-  const size_t n = dirs_S.size();
-  out->range_m.assign(n, std::numeric_limits<float>::infinity());
-  out->object.assign(n, kNoHit);
   CastJob job;
   job.dirs_S = &dirs_S;
   job.R_WS = R_WS.cast<float>();
@@ -429,7 +482,10 @@ void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::
   job.oz = static_cast<float>(origin_W_m.z() - o.z());
   job.tfar = static_cast<float>(range_max_m);
   job.rays_per_column = static_cast<size_t>(rays_per_column_);
+  job.ground = impl_->ground;
   job.out = out;
+  prepare_rays(job, &impl_->rays);
+  job.rays = &impl_->rays;
   rtcInitIntersectContext(&job.ctx);
   job.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   switch (mode_) {

@@ -7,8 +7,12 @@
 //  - spheres and cylinders: one Embree user geometry whose intersect callback
 //    solves the ray-sphere / ray-cylinder (side + flat caps) equations in
 //    double precision in the shape frame (exact up to float output),
-//  - ground: one quad z = 0 within 1000 m of WorldGeometry::ground_centre_W_m
-//    in x and y (the top face of BulletStaticGeometry's ground box).
+//  - ground: the plane z = 0 within 1000 m of WorldGeometry::ground_centre_W_m
+//    in x and y (the top face of BulletStaticGeometry's ground box), not in
+//    the BVH: each ray meets it in closed form, t = (z_g - o_z) / d_z in
+//    float, and Embree then looks only for obstacles nearer than that t. (As
+//    a quad in the BVH it cost a fifth of a scan: every ray's traversal
+//    starts in a 2 km box.)
 //
 // Moving obstacles (Shape::motion.moving()) live in a second, dynamic scene
 // of the same representation, re-placed by set_time at their closed-form
