@@ -135,23 +135,28 @@ bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int 
   // Cells per axis (|c| < 1e9 fits 32 bits), then their bounds.
   std::array<std::vector<std::int32_t>, 3> cell;
   for (auto& c : cell) c.resize(n);
+  std::array<std::int32_t, 3> lo32, hi32;
+  lo32.fill(std::numeric_limits<std::int32_t>::max());
+  hi32.fill(std::numeric_limits<std::int32_t>::min());
   for (size_t i = 0; i < n; ++i) {
     for (size_t k = 0; k < 3; ++k) {
       const double x = static_cast<double>(points[i][static_cast<int>(k)]) * inv_cell;
       // floor(x) in (-1e9, 1e9), or give up: bounded so that the rounding of
       // p * inv_cell stays below 1e-7 cells.
       if (!(x >= -999999999.0 && x < 1.0e9)) return false;
-      // floor by truncation, one down for negative non-integers (exact here).
-      std::int32_t c = static_cast<std::int32_t>(x);
-      if (static_cast<double>(c) > x) --c;
-      cell[k][i] = c;
+      // floor by truncation, one down for negative non-integers (exact here;
+      // no branch: the sign of a scan's coordinates is anyone's guess).
+      const std::int32_t c = static_cast<std::int32_t>(x);
+      const std::int32_t f = c - static_cast<std::int32_t>(static_cast<double>(c) > x);
+      cell[k][i] = f;
+      lo32[k] = std::min(lo32[k], f);
+      hi32[k] = std::max(hi32[k], f);
     }
   }
   std::array<std::int64_t, 3> lo{}, hi{};
   for (size_t k = 0; k < 3; ++k) {
-    const auto mm = std::minmax_element(cell[k].begin(), cell[k].end());
-    lo[k] = n == 0 ? 0 : *mm.first;
-    hi[k] = n == 0 ? 0 : *mm.second;
+    lo[k] = n == 0 ? 0 : lo32[k];
+    hi[k] = n == 0 ? 0 : hi32[k];
   }
   std::array<std::uint64_t, 3> dims{};
   double total = 1.0;
