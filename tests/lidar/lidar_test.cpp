@@ -194,6 +194,44 @@ TEST_P(LidarTest, NoiseIsDeterministicAndHasTheRightStd) {
   EXPECT_THROW(lidar->scan(Vec3(0, 0, wall.h0), Mat3::Identity(), nullptr), std::invalid_argument);
 }
 
+// Embree's ground hit against the slow obvious float computation, bit for
+// bit: the world direction as Eigen multiplies R_WS (float) by
+// float(d_S), then t = (0 - o_z) / d_z. From tilted poses, through cast()
+// (doubles converted at each call) and through the Lidar's cast_scan (the
+// pattern's floats), in every Embree mode.
+TEST(EmbreeGround, RangeIsTheClosedFormOfEigensFloatDirectionBitForBit) {
+  WorldGeometry ground;
+  ground.ground = true;
+  const ScanPattern pattern{LidarConfig{}};
+  for (auto mode : {EmbreeRayCaster::Mode::kSingle, EmbreeRayCaster::Mode::kStream,
+                    EmbreeRayCaster::Mode::kPacket16}) {
+    EmbreeRayCaster caster(ground, mode);
+    caster.set_layout(pattern.channels());
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 o(3.0 * k - 4.0, 1.5 * k, 0.7 + 1.1 * k);
+      const Mat3 R = testing::pose(o, 0.4 * k - 0.3, 0.15 * k - 0.2, 0.1 - 0.07 * k).linear();
+      RayHits a, b;
+      caster.cast(o, R, pattern.directions_S(), 100.0, &a);
+      caster.cast_scan(o, R, pattern, 100.0, &b);
+      const Eigen::Matrix3f Rf = R.cast<float>();
+      const float oz = static_cast<float>(o.z());
+      int hits = 0;
+      for (size_t i = 0; i < pattern.directions_S().size(); ++i) {
+        const Eigen::Vector3f d = Rf * pattern.directions_S()[i].cast<float>();
+        const float t = (0.0f - oz) / d.z();
+        const bool hit = d.z() < 0.0f && t <= 100.0f;
+        ASSERT_EQ(a.object[i], hit ? kHitGround : kNoHit) << "ray " << i;
+        ASSERT_EQ(b.object[i], a.object[i]) << "ray " << i;
+        if (!hit) continue;
+        ++hits;
+        ASSERT_EQ(a.range_m[i], t) << "ray " << i;
+        ASSERT_EQ(b.range_m[i], t) << "ray " << i;
+      }
+      EXPECT_GT(hits, 5000);
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, LidarTest, ::testing::Values(Backend::kBullet, Backend::kEmbree),
                          [](const ::testing::TestParamInfo<Backend>& i) {
                            return std::string(i.param == Backend::kBullet ? "Bullet" : "Embree");

@@ -105,6 +105,7 @@ struct EmbreeRayCaster::Impl {
   double time_s = 0.0;                      // moving obstacles are at their pose at this time
   std::vector<RTCRayHit> stream;            // scratch for kStream
   RaySoA rays;                              // scratch: the cast's rays
+  DirectionsF dirs_f;                       // scratch: cast()'s directions in float
 
   ~Impl() {
     if (moving.scene) rtcReleaseScene(moving.scene);
@@ -283,7 +284,8 @@ namespace {
 // One scan's rays: origin and directions in the world (float, as Embree
 // takes them), and where the hits go.
 struct CastJob {
-  const std::vector<Vec3>* dirs_S = nullptr;
+  const DirectionsF* dirs_S = nullptr;   // sensor frame
+  size_t n = 0;                          // rays
   Eigen::Matrix3f R_WS;
   float ox = 0.0f, oy = 0.0f, oz = 0.0f;  // origin, world, m
   float tfar = 0.0f;                      // range_max, m
@@ -301,44 +303,55 @@ inline void record(const EmbreeLayer& layer, RayHits* out, size_t i, unsigned ge
   out->object[i] = layer.object(geom, prim);
 }
 
-// Where a ray from the job's origin along d meets the ground square, if
-// at t <= job.tfar; else job.tfar.
-inline float ground_t(const CastJob& job, const Eigen::Vector3f& d, bool* hit) {
-  const GroundPlane& g = job.ground;
-  *hit = false;
-  if (!g.on || d.z() == 0.0f) return job.tfar;
-  const float t = (g.z - job.oz) / d.z();
-  if (!(t >= 0.0f && t <= job.tfar)) return job.tfar;
-  const float x = job.ox + t * d.x();
-  const float y = job.oy + t * d.y();
-  if (!(x >= g.x_lo && x <= g.x_hi && y >= g.y_lo && y <= g.y_hi)) return job.tfar;
-  *hit = true;
-  return t;
+// prepare_rays' loop, branch-free on plain restrict pointers and scalars
+// (the form the compiler vectorizes). The direction is R_WS * d summed as
+// Eigen sums a 3x3 float product, r0 d0 + (r1 d1 + r2 d2) (its unrolled
+// reduction splits 3 terms as 1 + 2; test EmbreeGround.RangeIsThe...). The
+// ray meets the ground at t = (z_g - o_z) / d_z if that is in [0, tfar]
+// and its x, y lie within the square.
+void ray_pass(size_t n, const float* __restrict sx, const float* __restrict sy, const float* __restrict sz,
+              float* __restrict dx, float* __restrict dy, float* __restrict dz, float* __restrict tfar,
+              float* __restrict range, int* __restrict object, const Eigen::Matrix3f& R, const GroundPlane& g,
+              float ox, float oy, float oz, float t_max) {
+  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
+  const float r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
+  const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
+  const bool on = g.on;
+  const float gz = g.z, x_lo = g.x_lo, x_hi = g.x_hi, y_lo = g.y_lo, y_hi = g.y_hi;
+  const float inf = std::numeric_limits<float>::infinity();
+  for (size_t i = 0; i < n; ++i) {
+    const float x = sx[i], y = sy[i], z = sz[i];
+    const float wx = r00 * x + (r01 * y + r02 * z);
+    const float wy = r10 * x + (r11 * y + r12 * z);
+    const float wz = r20 * x + (r21 * y + r22 * z);
+    const float t = (gz - oz) / wz;
+    const float hx = ox + t * wx;
+    const float hy = oy + t * wy;
+    const bool ground = on & (wz != 0.0f) & (t >= 0.0f) & (t <= t_max) & (hx >= x_lo) & (hx <= x_hi) & (hy >= y_lo) &
+                        (hy <= y_hi);
+    dx[i] = wx;
+    dy[i] = wy;
+    dz[i] = wz;
+    tfar[i] = ground ? t : t_max;
+    range[i] = ground ? t : inf;
+    object[i] = ground ? kHitGround : kNoHit;
+  }
 }
 
 // Every ray's world direction and tfar into *rays, and out (resized) to the
 // ground hit or a miss: an obstacle hit nearer than tfar overwrites it. All
 // modes cast these same floats, so they stay bit-identical.
 void prepare_rays(const CastJob& job, RaySoA* rays) {
-  const std::vector<Vec3>& dirs_S = *job.dirs_S;
-  const size_t n = dirs_S.size();
+  const size_t n = job.n;
   rays->dx.resize(n);
   rays->dy.resize(n);
   rays->dz.resize(n);
   rays->tfar.resize(n);
   job.out->range_m.resize(n);
   job.out->object.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f d = job.R_WS * dirs_S[i].cast<float>();
-    bool ground = false;
-    const float t = ground_t(job, d, &ground);
-    rays->dx[i] = d.x();
-    rays->dy[i] = d.y();
-    rays->dz[i] = d.z();
-    rays->tfar[i] = t;
-    job.out->range_m[i] = ground ? t : std::numeric_limits<float>::infinity();
-    job.out->object[i] = ground ? kHitGround : kNoHit;
-  }
+  ray_pass(n, job.dirs_S->x.data(), job.dirs_S->y.data(), job.dirs_S->z.data(), rays->dx.data(), rays->dy.data(),
+           rays->dz.data(), rays->tfar.data(), job.out->range_m.data(), job.out->object.data(), job.R_WS, job.ground,
+           job.ox, job.oy, job.oz, job.tfar);
 }
 
 void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
@@ -402,7 +415,7 @@ void clear_hit(RTCHit* h) {
 void EmbreeRayCaster::Impl::cast_single(CastJob* job) {
   const bool with_moving = moving.scene != nullptr;
   RTCRayHit rh;
-  for (size_t i = 0; i < job->dirs_S->size(); ++i) {
+  for (size_t i = 0; i < job->n; ++i) {
     fill_ray(*job, i, &rh.ray);
     clear_hit(&rh.hit);
     rtcIntersect1(fixed.scene, &job->ctx, &rh);
@@ -415,7 +428,7 @@ void EmbreeRayCaster::Impl::cast_single(CastJob* job) {
 }
 
 void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
-  const size_t n = job->dirs_S->size();
+  const size_t n = job->n;
   if (n == 0) return;
   stream.resize(n);
   for (size_t i = 0; i < n; ++i) {
@@ -431,7 +444,7 @@ void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
 }
 
 void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
-  const size_t n = job->dirs_S->size();
+  const size_t n = job->n;
   const bool with_moving = moving.scene != nullptr;
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
   alignas(64) int valid[16];
@@ -473,8 +486,20 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
 
 void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
                            double range_max_m, RayHits* out) {
+  impl_->dirs_f = to_float(dirs_S);
+  cast_floats(origin_W_m, R_WS, impl_->dirs_f, range_max_m, out);
+}
+
+void EmbreeRayCaster::cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const ScanPattern& pattern,
+                                double range_max_m, RayHits* out) {
+  cast_floats(origin_W_m, R_WS, pattern.directions_S_f(), range_max_m, out);
+}
+
+void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, const DirectionsF& dirs_S,
+                                  double range_max_m, RayHits* out) {
   CastJob job;
   job.dirs_S = &dirs_S;
+  job.n = dirs_S.x.size();
   job.R_WS = R_WS.cast<float>();
   const Vec3& o = impl_->origin_W_m;
   job.ox = static_cast<float>(origin_W_m.x() - o.x());

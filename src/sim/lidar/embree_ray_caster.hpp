@@ -60,11 +60,17 @@ class EmbreeRayCaster final : public RayCaster {
   void set_time(double t_s) override;
   void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
             double range_max_m, RayHits* out) override;
+  // Takes the pattern's float directions (cast converts dirs_S to the same
+  // floats first): the same hits.
+  void cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const ScanPattern& pattern, double range_max_m,
+                 RayHits* out) override;
   const char* name() const override { return "embree"; }
   void set_layout(int rays_per_column) override { rays_per_column_ = rays_per_column < 1 ? 1 : rays_per_column; }
 
  private:
   struct Impl;
+  void cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, const DirectionsF& dirs_S, double range_max_m,
+                   RayHits* out);
   std::unique_ptr<Impl> impl_;
   Mode mode_;
   int rays_per_column_ = 1;

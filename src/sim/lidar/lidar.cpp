@@ -14,7 +14,7 @@ Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
 void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, LidarScan* out) {
   const bool noisy = config_.noise_std_m > 0.0;
   if (noisy && rng == nullptr) throw std::invalid_argument("Lidar::scan: noise is on but rng is null");
-  caster_->cast(p_W_m, R_WS, pattern_.directions_S(), config_.range_max_m, &hits_);
+  caster_->cast_scan(p_W_m, R_WS, pattern_, config_.range_max_m, &hits_);
 
   out->origin_W_m = p_W_m;
   out->rays = pattern_.rays();

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "core/types.hpp"
+#include "sim/lidar/scan_pattern.hpp"
 
 #include <vector>
 
@@ -29,6 +30,15 @@ class RayCaster {
   // are reused between calls): use one caster per thread.
   virtual void cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
                     double range_max_m, RayHits* out) = 0;
+
+  // cast() of a whole scan pattern's directions (what the Lidar calls). The
+  // hits are those of cast(..., pattern.directions_S(), ...), bit for bit; a
+  // caster may take the pattern's float directions instead of converting
+  // the doubles at every scan.
+  virtual void cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const ScanPattern& pattern, double range_max_m,
+                         RayHits* out) {
+    cast(origin_W_m, R_WS, pattern.directions_S(), range_max_m, out);
+  }
 
   // Casts after this see every obstacle at its pose at t_s (s, simulation
   // time; pose_at in core/geometry.hpp). Static worlds: nothing to do. A

@@ -59,6 +59,20 @@ ScanPattern::ScanPattern(const LidarConfig& c) {
           Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     }
   }
+  directions_S_f_ = to_float(directions_S_);
+}
+
+DirectionsF to_float(const std::vector<Vec3>& dirs) {
+  DirectionsF f;
+  f.x.resize(dirs.size());
+  f.y.resize(dirs.size());
+  f.z.resize(dirs.size());
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    f.x[i] = static_cast<float>(dirs[i].x());
+    f.y[i] = static_cast<float>(dirs[i].y());
+    f.z[i] = static_cast<float>(dirs[i].z());
+  }
+  return f;
 }
 
 }  // namespace apfsim::sim

@@ -31,6 +31,14 @@ Status validate(const LidarConfig& config);
 //   partial:  columns = floor(fov_h / step) + 1,
 //             azimuth(col) = -(columns - 1) * step / 2 + col * step
 // Azimuth is counter-clockwise about +z from +x (towards +y).
+//
+// The directions also come as three float arrays, x, y and z of ray i, each
+// float(directions_S()[i][k]): what a caster that works in float (Embree)
+// takes, converted once here rather than at every scan.
+struct DirectionsF {
+  std::vector<float> x, y, z;
+};
+
 class ScanPattern {
  public:
   // Throws std::invalid_argument if validate(config) fails.
@@ -47,6 +55,7 @@ class ScanPattern {
   const std::vector<double>& azimuths_deg() const { return azimuth_deg_; }
   // Unit directions in the sensor frame, indexed by ray.
   const std::vector<Vec3>& directions_S() const { return directions_S_; }
+  const DirectionsF& directions_S_f() const { return directions_S_f_; }
 
  private:
   int channels_ = 0;
@@ -54,6 +63,10 @@ class ScanPattern {
   std::vector<double> elevation_deg_;
   std::vector<double> azimuth_deg_;
   std::vector<Vec3> directions_S_;
+  DirectionsF directions_S_f_;
 };
+
+// float(d[i][k]) of every direction.
+DirectionsF to_float(const std::vector<Vec3>& dirs);
 
 }  // namespace apfsim::sim
