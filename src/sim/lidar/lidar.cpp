@@ -27,19 +27,29 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   out->object.resize(n);
 
   std::normal_distribution<double> noise(0.0, noisy ? config_.noise_std_m : 1.0);
-  const auto& dirs = pattern_.directions_S();
+  // Plain pointers: writes through out's vectors could otherwise alias
+  // everything the loop reads, and every data() would be reloaded per ray.
+  const Vec3* dirs = pattern_.directions_S().data();
+  const float* range = hits_.range_m.data();
+  const int* object = hits_.object.data();
+  Eigen::Vector3f* points = out->points_W_m.data();
+  std::uint16_t* ring = out->ring.data();
+  float* range_out = out->range_m.data();
+  int* object_out = out->object.data();
   const size_t channels = static_cast<size_t>(pattern_.channels());
+  const double range_max = config_.range_max_m;
   size_t kept = 0;
-  for (size_t i = 0; i < n; ++i) {
-    if (hits_.object[i] == kNoHit) continue;
-    double r = hits_.range_m[i];
+  // ch = i % channels, counted rather than divided.
+  for (size_t i = 0, ch = 0; i < n; ++i, ch = ch + 1 == channels ? 0 : ch + 1) {
+    if (object[i] == kNoHit) continue;
+    double r = range[i];
     if (noisy) r += noise(*rng);
-    if (!(r > 0.0 && r <= config_.range_max_m)) continue;
+    if (!(r > 0.0 && r <= range_max)) continue;
     const Vec3 p = p_W_m + r * (R_WS * dirs[i]);
-    out->points_W_m[kept] = p.cast<float>();
-    out->ring[kept] = static_cast<std::uint16_t>(i % channels);
-    out->range_m[kept] = static_cast<float>(r);
-    out->object[kept] = hits_.object[i];
+    points[kept] = p.cast<float>();
+    ring[kept] = static_cast<std::uint16_t>(ch);
+    range_out[kept] = static_cast<float>(r);
+    object_out[kept] = object[i];
     ++kept;
   }
   out->points_W_m.resize(kept);
