@@ -29,9 +29,10 @@ inline float dist2_flann(const float* a, const float* b) {
 
 // LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.
 // The histograms of every digit come from one read of the keys. Points of a
-// scan come in runs of one cell, so both loops keep the current bucket's
-// count in a register while its digit repeats: an increment in memory per
-// key would wait on the one before it for every key of a run.
+// scan come in runs of one cell, so the histograms and the first pass keep
+// the current bucket's count in a register while its digit repeats: an
+// increment in memory per key would wait on the one before it for every key
+// of a run.
 void radix_sort(std::vector<std::uint64_t>* keys, std::vector<int>* values, int bits) {
   constexpr int kDigit = 11;
   constexpr std::uint64_t kMask = (std::uint64_t{1} << kDigit) - 1;
@@ -68,18 +69,29 @@ void radix_sort(std::vector<std::uint64_t>* keys, std::vector<int>* values, int 
     const int shift = d * kDigit;
     const std::uint64_t* k = keys->data();
     const int* v = values->data();
-    std::uint64_t run_digit = (k[0] >> shift) & kMask;
-    std::uint32_t at = c[run_digit];
-    for (size_t i = 0; i < n; ++i) {
-      const std::uint64_t digit = (k[i] >> shift) & kMask;
-      if (digit != run_digit) {
-        c[run_digit] = at;
-        run_digit = digit;
-        at = c[digit];
+    if (d == 0) {
+      // Input order: runs of one cell.
+      std::uint64_t run_digit = (k[0] >> shift) & kMask;
+      std::uint32_t at = c[run_digit];
+      for (size_t i = 0; i < n; ++i) {
+        const std::uint64_t digit = (k[i] >> shift) & kMask;
+        if (digit != run_digit) {
+          c[run_digit] = at;
+          run_digit = digit;
+          at = c[digit];
+        }
+        k2[at] = k[i];
+        v2[at] = v[i];
+        ++at;
       }
-      k2[at] = k[i];
-      v2[at] = v[i];
-      ++at;
+    } else {
+      // Sorted by the lower digits, these digits change at almost every key:
+      // a branch on them would be mispredicted about as often.
+      for (size_t i = 0; i < n; ++i) {
+        const std::uint32_t at = c[(k[i] >> shift) & kMask]++;
+        k2[at] = k[i];
+        v2[at] = v[i];
+      }
     }
     keys->swap(k2);
     values->swap(v2);
