@@ -5,7 +5,12 @@
 #include <assimp/scene.h>
 
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 namespace apfsim::sim {
 
@@ -33,7 +38,49 @@ void append_node(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(scene, node->mChildren[c], X, scale, out);
 }
 
+// Meshes already read in this process, by (path, scale), each with the
+// file's size and modification time when it was read. A run reads its
+// vehicle's mesh at least twice (the scenario's check, the world) and every
+// run of a batch reads the same files: assimp's OBJ reader alone fills a
+// 16 MB buffer at each read.
+struct CacheKey {
+  std::string path;
+  std::uint64_t scale_bits;
+  bool operator<(const CacheKey& o) const { return std::tie(path, scale_bits) < std::tie(o.path, o.scale_bits); }
+};
+struct CacheEntry {
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type mtime;
+  TriangleMesh mesh;
+};
+constexpr size_t kCacheEntries = 64;  // beyond this the cache starts again
+
+struct MeshCache {
+  std::mutex mu;
+  std::map<CacheKey, CacheEntry> entries;
+  MeshCacheStats stats;
+};
+MeshCache& cache() {
+  static MeshCache c;
+  return c;
+}
+
+// The file's size and time, or false if either cannot be read.
+bool file_stamp(const std::string& path, std::uintmax_t* size, std::filesystem::file_time_type* mtime) {
+  std::error_code e1, e2;
+  *size = std::filesystem::file_size(path, e1);
+  *mtime = std::filesystem::last_write_time(path, e2);
+  return !e1 && !e2;
+}
+
+Status parse_mesh(const std::string& path, double scale, TriangleMesh* out);
+
 }  // namespace
+
+MeshCacheStats mesh_cache_stats() {
+  std::lock_guard<std::mutex> l(cache().mu);
+  return cache().stats;
+}
 
 Status load_mesh(const std::string& path, double scale, TriangleMesh* out) {
   out->vertices_m.clear();
@@ -41,6 +88,34 @@ Status load_mesh(const std::string& path, double scale, TriangleMesh* out) {
   if (!(std::isfinite(scale) && scale > 0.0)) {
     return Status::Error(Status::Code::kInvalidInput, "scale must be a positive finite number");
   }
+  CacheKey key{path, 0};
+  std::memcpy(&key.scale_bits, &scale, sizeof scale);
+  std::uintmax_t size = 0;
+  std::filesystem::file_time_type mtime;
+  const bool stamped = file_stamp(path, &size, &mtime);
+  MeshCache& c = cache();
+  if (stamped) {
+    std::lock_guard<std::mutex> l(c.mu);
+    const auto it = c.entries.find(key);
+    if (it != c.entries.end() && it->second.size == size && it->second.mtime == mtime) {
+      *out = it->second.mesh;
+      ++c.stats.hits;
+      return Status::Ok();
+    }
+  }
+  Status s = parse_mesh(path, scale, out);
+  std::lock_guard<std::mutex> l(c.mu);
+  ++c.stats.parses;
+  if (s.ok() && stamped) {
+    if (c.entries.size() >= kCacheEntries) c.entries.clear();
+    c.entries[key] = CacheEntry{size, mtime, *out};
+  }
+  return s;
+}
+
+namespace {
+
+Status parse_mesh(const std::string& path, double scale, TriangleMesh* out) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) return Status::Error(Status::Code::kInvalidInput, "mesh file not found or unreadable: " + path);
@@ -61,5 +136,7 @@ Status load_mesh(const std::string& path, double scale, TriangleMesh* out) {
   }
   return Status::Ok();
 }
+
+}  // namespace
 
 }  // namespace apfsim::sim
