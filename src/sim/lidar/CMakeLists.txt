@@ -7,6 +7,7 @@ add_library(apfsim_lidar STATIC
   bullet_ray_caster.cpp
   embree_ray_caster.cpp
   embree_analytic.cpp
+  embree_rays.cpp
   lidar.cpp
   pcd_reader.cpp
   pcd_writer.cpp)

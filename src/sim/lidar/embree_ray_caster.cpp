@@ -1,6 +1,7 @@
 #include "sim/lidar/embree_ray_caster.hpp"
 
 #include "sim/lidar/embree_analytic.hpp"
+#include "sim/lidar/embree_rays.hpp"
 
 #include <embree3/rtcore.h>
 
@@ -15,6 +16,8 @@ namespace apfsim::sim {
 namespace {
 
 using embree_analytic::Analytic;
+using embree_rays::GroundPlane;
+using embree_rays::RaySoA;
 
 void error_callback(void* user, RTCError code, const char* str) {
   auto* last = static_cast<std::string*>(user);
@@ -48,22 +51,6 @@ void write_vertices(const Eigen::Isometry3d& X_WS, const std::vector<Vec3>& vert
     for (int k = 0; k < 3; ++k) v[3 * i + static_cast<size_t>(k)] = static_cast<float>(p_W[k]);
   }
 }
-
-// The ground is not in the BVH: a ray meets the plane in closed form
-// (prepare_rays) and the cast then only looks for obstacles nearer than that.
-// The plane and its square are in the scene's float frame [m].
-struct GroundPlane {
-  bool on = false;
-  float z = 0.0f;
-  float x_lo = 0.0f, x_hi = 0.0f, y_lo = 0.0f, y_hi = 0.0f;
-};
-
-// One scan's rays in the scene frame, worked out before any is cast (one
-// sequential pass): world directions and each ray's tfar (range_max, or
-// where it meets the ground).
-struct RaySoA {
-  std::vector<float> dx, dy, dz, tfar;
-};
 
 struct CastJob;
 
@@ -291,7 +278,7 @@ struct CastJob {
   float tfar = 0.0f;                      // range_max, m
   size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
   GroundPlane ground;
-  const RaySoA* rays = nullptr;           // prepare_rays' output
+  const RaySoA* rays = nullptr;           // embree_rays::prepare's output
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
 };
@@ -301,57 +288,6 @@ inline void record(const EmbreeLayer& layer, RayHits* out, size_t i, unsigned ge
   if (geom == RTC_INVALID_GEOMETRY_ID) return;
   out->range_m[i] = t;
   out->object[i] = layer.object(geom, prim);
-}
-
-// prepare_rays' loop, branch-free on plain restrict pointers and scalars
-// (the form the compiler vectorizes). The direction is R_WS * d summed as
-// Eigen sums a 3x3 float product, r0 d0 + (r1 d1 + r2 d2) (its unrolled
-// reduction splits 3 terms as 1 + 2; test EmbreeGround.RangeIsThe...). The
-// ray meets the ground at t = (z_g - o_z) / d_z if that is in [0, tfar]
-// and its x, y lie within the square.
-void ray_pass(size_t n, const float* __restrict sx, const float* __restrict sy, const float* __restrict sz,
-              float* __restrict dx, float* __restrict dy, float* __restrict dz, float* __restrict tfar,
-              float* __restrict range, int* __restrict object, const Eigen::Matrix3f& R, const GroundPlane& g,
-              float ox, float oy, float oz, float t_max) {
-  const float r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2);
-  const float r10 = R(1, 0), r11 = R(1, 1), r12 = R(1, 2);
-  const float r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);
-  const bool on = g.on;
-  const float gz = g.z, x_lo = g.x_lo, x_hi = g.x_hi, y_lo = g.y_lo, y_hi = g.y_hi;
-  const float inf = std::numeric_limits<float>::infinity();
-  for (size_t i = 0; i < n; ++i) {
-    const float x = sx[i], y = sy[i], z = sz[i];
-    const float wx = r00 * x + (r01 * y + r02 * z);
-    const float wy = r10 * x + (r11 * y + r12 * z);
-    const float wz = r20 * x + (r21 * y + r22 * z);
-    const float t = (gz - oz) / wz;
-    const float hx = ox + t * wx;
-    const float hy = oy + t * wy;
-    const bool ground = on & (wz != 0.0f) & (t >= 0.0f) & (t <= t_max) & (hx >= x_lo) & (hx <= x_hi) & (hy >= y_lo) &
-                        (hy <= y_hi);
-    dx[i] = wx;
-    dy[i] = wy;
-    dz[i] = wz;
-    tfar[i] = ground ? t : t_max;
-    range[i] = ground ? t : inf;
-    object[i] = ground ? kHitGround : kNoHit;
-  }
-}
-
-// Every ray's world direction and tfar into *rays, and out (resized) to the
-// ground hit or a miss: an obstacle hit nearer than tfar overwrites it. All
-// modes cast these same floats, so they stay bit-identical.
-void prepare_rays(const CastJob& job, RaySoA* rays) {
-  const size_t n = job.n;
-  rays->dx.resize(n);
-  rays->dy.resize(n);
-  rays->dz.resize(n);
-  rays->tfar.resize(n);
-  job.out->range_m.resize(n);
-  job.out->object.resize(n);
-  ray_pass(n, job.dirs_S->x.data(), job.dirs_S->y.data(), job.dirs_S->z.data(), rays->dx.data(), rays->dy.data(),
-           rays->dz.data(), rays->tfar.data(), job.out->range_m.data(), job.out->object.data(), job.R_WS, job.ground,
-           job.ox, job.oy, job.oz, job.tfar);
 }
 
 void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
@@ -509,7 +445,7 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
   job.rays_per_column = static_cast<size_t>(rays_per_column_);
   job.ground = impl_->ground;
   job.out = out;
-  prepare_rays(job, &impl_->rays);
+  embree_rays::prepare(dirs_S, job.R_WS, job.ox, job.oy, job.oz, job.tfar, job.ground, &impl_->rays, out);
   job.rays = &impl_->rays;
   rtcInitIntersectContext(&job.ctx);
   job.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
