@@ -9,13 +9,27 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace apfsim::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
+// A directory of this process's own (ctest may run these tests in parallel,
+// and a sanitizer build's beside a release build's), removed after each test.
+fs::path test_dir() { return fs::temp_directory_path() / ("apfsim_mesh_loader_test_" + std::to_string(::getpid())); }
+
+class MeshLoader : public ::testing::Test {
+ protected:
+  void TearDown() override {
+    std::error_code e;
+    fs::remove_all(test_dir(), e);
+  }
+};
+
 std::string write_obj(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / "apfsim_mesh_loader_test";
+  const fs::path dir = test_dir();
   fs::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path, std::ios::trunc) << text;
@@ -26,7 +40,7 @@ const char* kTetrahedron =
     "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
     "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
-TEST(MeshLoader, ASecondLoadOfTheSameFileIsTheFirstsCopyWithoutASecondParse) {
+TEST_F(MeshLoader, ASecondLoadOfTheSameFileIsTheFirstsCopyWithoutASecondParse) {
   const std::string path = write_obj("tetra_twice.obj", kTetrahedron);
   const MeshCacheStats before = mesh_cache_stats();
   TriangleMesh a, b;
@@ -40,7 +54,7 @@ TEST(MeshLoader, ASecondLoadOfTheSameFileIsTheFirstsCopyWithoutASecondParse) {
   EXPECT_EQ(a.triangles, b.triangles);
 }
 
-TEST(MeshLoader, AnotherScaleIsParsedAndScaled) {
+TEST_F(MeshLoader, AnotherScaleIsParsedAndScaled) {
   const std::string path = write_obj("tetra_scaled.obj", kTetrahedron);
   TriangleMesh one, two;
   ASSERT_TRUE(load_mesh(path, 1.0, &one).ok());
@@ -51,7 +65,7 @@ TEST(MeshLoader, AnotherScaleIsParsedAndScaled) {
   for (size_t i = 0; i < one.vertices_m.size(); ++i) EXPECT_EQ(two.vertices_m[i], 2.0f * one.vertices_m[i]);
 }
 
-TEST(MeshLoader, AFileChangedOnDiskIsReadAgain) {
+TEST_F(MeshLoader, AFileChangedOnDiskIsReadAgain) {
   const std::string path = write_obj("tetra_changed.obj", kTetrahedron);
   TriangleMesh first, second;
   ASSERT_TRUE(load_mesh(path, 1.0, &first).ok());
@@ -61,7 +75,7 @@ TEST(MeshLoader, AFileChangedOnDiskIsReadAgain) {
   EXPECT_EQ(second.triangles.size(), 1u);
 }
 
-TEST(MeshLoader, AFailedReadIsNotKeptAndTheMendedFileLoads) {
+TEST_F(MeshLoader, AFailedReadIsNotKeptAndTheMendedFileLoads) {
   const std::string path = write_obj("mended.obj", "this is not a mesh\n");
   TriangleMesh m;
   const Status bad = load_mesh(path, 1.0, &m);
