@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -268,17 +267,14 @@ EmbreeRayCaster::~EmbreeRayCaster() = default;
 
 namespace {
 
-// One scan's rays: origin and directions in the world (float, as Embree
-// takes them), and where the hits go.
+// One scan's rays: origin (float, as Embree takes it), the rays prepared by
+// embree_rays::prepare, and where the hits go.
 struct CastJob {
-  const DirectionsF* dirs_S = nullptr;   // sensor frame
-  size_t n = 0;                          // rays
-  Eigen::Matrix3f R_WS;
+  size_t n = 0;                           // rays
   float ox = 0.0f, oy = 0.0f, oz = 0.0f;  // origin, world, m
   float tfar = 0.0f;                      // range_max, m
   size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
-  GroundPlane ground;
-  const RaySoA* rays = nullptr;           // embree_rays::prepare's output
+  const RaySoA* rays = nullptr;           // directions and tfar per ray
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
 };
@@ -434,18 +430,15 @@ void EmbreeRayCaster::cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const 
 void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, const DirectionsF& dirs_S,
                                   double range_max_m, RayHits* out) {
   CastJob job;
-  job.dirs_S = &dirs_S;
   job.n = dirs_S.x.size();
-  job.R_WS = R_WS.cast<float>();
   const Vec3& o = impl_->origin_W_m;
   job.ox = static_cast<float>(origin_W_m.x() - o.x());
   job.oy = static_cast<float>(origin_W_m.y() - o.y());
   job.oz = static_cast<float>(origin_W_m.z() - o.z());
   job.tfar = static_cast<float>(range_max_m);
   job.rays_per_column = static_cast<size_t>(rays_per_column_);
-  job.ground = impl_->ground;
   job.out = out;
-  embree_rays::prepare(dirs_S, job.R_WS, job.ox, job.oy, job.oz, job.tfar, job.ground, &impl_->rays, out);
+  embree_rays::prepare(dirs_S, R_WS.cast<float>(), job.ox, job.oy, job.oz, job.tfar, impl_->ground, &impl_->rays, out);
   job.rays = &impl_->rays;
   rtcInitIntersectContext(&job.ctx);
   job.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
