@@ -38,6 +38,29 @@ void append_node(const aiScene* scene, const aiNode* node, const aiMatrix4x4& pa
   for (unsigned c = 0; c < node->mNumChildren; ++c) append_node(scene, node->mChildren[c], X, scale, out);
 }
 
+// One read through assimp (what load_mesh does without its cache).
+Status parse_mesh(const std::string& path, double scale, TriangleMesh* out) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) return Status::Error(Status::Code::kInvalidInput, "mesh file not found or unreadable: " + path);
+  }
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  if (scene == nullptr || scene->mRootNode == nullptr) {
+    return Status::Error(Status::Code::kInvalidInput,
+                         "not a mesh assimp can read: " + path + " (" + importer.GetErrorString() + ")");
+  }
+  append_node(scene, scene->mRootNode, aiMatrix4x4(), scale, out);
+  if (out->triangles.empty()) {
+    return Status::Error(Status::Code::kInvalidInput, "mesh has no triangles: " + path);
+  }
+  for (const auto& v : out->vertices_m) {
+    if (!v.allFinite()) return Status::Error(Status::Code::kInvalidInput, "mesh has non-finite vertices: " + path);
+  }
+  return Status::Ok();
+}
+
 // Meshes already read in this process, by (path, scale), each with the
 // file's size and modification time when it was read. A run reads its
 // vehicle's mesh at least twice (the scenario's check, the world) and every
@@ -72,8 +95,6 @@ bool file_stamp(const std::string& path, std::uintmax_t* size, std::filesystem::
   *mtime = std::filesystem::last_write_time(path, e2);
   return !e1 && !e2;
 }
-
-Status parse_mesh(const std::string& path, double scale, TriangleMesh* out);
 
 }  // namespace
 
@@ -112,31 +133,5 @@ Status load_mesh(const std::string& path, double scale, TriangleMesh* out) {
   }
   return s;
 }
-
-namespace {
-
-Status parse_mesh(const std::string& path, double scale, TriangleMesh* out) {
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) return Status::Error(Status::Code::kInvalidInput, "mesh file not found or unreadable: " + path);
-  }
-  Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
-  if (scene == nullptr || scene->mRootNode == nullptr) {
-    return Status::Error(Status::Code::kInvalidInput,
-                         "not a mesh assimp can read: " + path + " (" + importer.GetErrorString() + ")");
-  }
-  append_node(scene, scene->mRootNode, aiMatrix4x4(), scale, out);
-  if (out->triangles.empty()) {
-    return Status::Error(Status::Code::kInvalidInput, "mesh has no triangles: " + path);
-  }
-  for (const auto& v : out->vertices_m) {
-    if (!v.allFinite()) return Status::Error(Status::Code::kInvalidInput, "mesh has non-finite vertices: " + path);
-  }
-  return Status::Ok();
-}
-
-}  // namespace
 
 }  // namespace apfsim::sim
