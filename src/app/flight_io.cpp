@@ -1,6 +1,7 @@
 // Log rows (log.csv).
 #include "app/flight.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -29,7 +30,10 @@ std::string log_csv_header(const std::vector<std::string>& diagnostic_names) {
 }
 
 namespace {
-void put(std::string* s, double v) { fmt::format_to(std::back_inserter(*s), "{:.6g},", v); }
+// The log's format strings are compiled (FMT_COMPILE): the same text as the
+// run-time parse gives, without parsing it again for every one of the 100
+// rows a simulated second.
+void put(std::string* s, double v) { fmt::format_to(std::back_inserter(*s), FMT_COMPILE("{:.6g},"), v); }
 void put3(std::string* s, const Vec3& v) {
   put(s, v.x());
   put(s, v.y());
@@ -69,7 +73,7 @@ std::string plans_csv(const std::vector<ReplanRecord>& plans) {
 std::string log_csv_row(const LogRow& r) {
   std::string s;
   s.reserve(400);
-  fmt::format_to(std::back_inserter(s), "{:.2f},", r.t_s);
+  fmt::format_to(std::back_inserter(s), FMT_COMPILE("{:.2f},"), r.t_s);
   put3(&s, r.p_W_m);
   put3(&s, r.v_W_mps);
   put3(&s, r.rpy_rad);
@@ -86,8 +90,8 @@ std::string log_csv_row(const LogRow& r) {
   put(&s, r.clearance_m);
   put(&s, r.phi_rad);
   s += std::to_string(r.mpc_status) + ",";
-  fmt::format_to(std::back_inserter(s), "{:.6g},{}", r.sp_yaw_rad, r.plan);
-  for (double d : r.diagnostics) fmt::format_to(std::back_inserter(s), ",{:.6g}", d);
+  fmt::format_to(std::back_inserter(s), FMT_COMPILE("{:.6g},{}"), r.sp_yaw_rad, r.plan);
+  for (double d : r.diagnostics) fmt::format_to(std::back_inserter(s), FMT_COMPILE(",{:.6g}"), d);
   s += '\n';
   return s;
 }

@@ -32,12 +32,28 @@ btDefaultCollisionConstructionInfo small_pools() {
   return info;
 }
 
+// Bullet's world refreshes the AABB of every object at every step, the
+// static ones included (their activation state never leaves ACTIVE_TAG).
+// Static objects here move only with the floating origin, and
+// BulletStaticGeometry::set_origin refreshes their AABBs then; a step
+// refreshes the others (the vehicle and the kinematic moving obstacles).
+class StepWorld : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+  void updateAabbs() override {
+    for (int i = 0; i < m_collisionObjects.size(); ++i) {
+      btCollisionObject* o = m_collisionObjects[i];
+      if (!o->isStaticObject()) updateSingleAabb(o);
+    }
+  }
+};
+
 struct PhysicsWorld::Impl {
   btDefaultCollisionConfiguration config{small_pools()};
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
   btSequentialImpulseConstraintSolver solver;
-  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  StepWorld world{&dispatcher, &broadphase, &solver, &config};
   std::unique_ptr<BulletStaticGeometry> statics;
   std::vector<std::unique_ptr<btCollisionShape>> child_shapes;
   std::unique_ptr<btCompoundShape> compound;
