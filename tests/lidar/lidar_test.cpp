@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 namespace apfsim::sim {
@@ -230,6 +231,48 @@ TEST(EmbreeGround, RangeIsTheClosedFormOfEigensFloatDirectionBitForBit) {
       EXPECT_GT(hits, 5000);
     }
   }
+}
+
+// The scan's returns against the slow obvious loop over the caster's hits:
+// every ray with a hit in (0, range_max], in ray order, its point as Eigen's
+// expression, its ring, range and object. A tilted sensor among a wall, a
+// box and the ground, so that hits, misses and out-of-range returns mix.
+TEST(Lidar, ScanKeepsExactlyTheReturnsInRangeInRayOrder) {
+  WorldGeometry g;
+  g.ground = true;
+  g.obstacles.push_back(box(Vec3(1.0, 30.0, 6.0), pose(Vec3(10.5, 0, 3.0))));
+  g.obstacles.push_back(box(Vec3(2.0, 2.0, 2.0), pose(Vec3(-4.0, 3.0, 1.0))));
+  LidarConfig c;
+  c.range_max_m = 12.0;
+  auto caster = std::make_shared<EmbreeRayCaster>(g);
+  Lidar lidar(c, caster);
+  const Vec3 o(0.5, -1.0, 2.0);
+  const Mat3 R = pose(o, 0.1, -0.05, 0.3).linear();
+  const LidarScan scan = lidar.scan(o, R);
+  RayHits hits;
+  caster->cast_scan(o, R, lidar.pattern(), c.range_max_m, &hits);
+  const auto& dirs = lidar.pattern().directions_S();
+  const int channels = lidar.pattern().channels();
+  size_t k = 0;
+  int misses = 0;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const double r = hits.range_m[i];
+    if (hits.object[i] == kNoHit || !(r > 0.0 && r <= c.range_max_m)) {
+      ++misses;
+      continue;
+    }
+    ASSERT_LT(k, scan.points_W_m.size());
+    const Eigen::Vector3f want = (o + r * (R * dirs[i])).cast<float>();
+    ASSERT_EQ(std::memcmp(want.data(), scan.points_W_m[k].data(), 3 * sizeof(float)), 0) << "ray " << i;
+    EXPECT_EQ(scan.ring[k], static_cast<std::uint16_t>(static_cast<int>(i) % channels));
+    EXPECT_EQ(scan.range_m[k], hits.range_m[i]);
+    EXPECT_EQ(scan.object[k], hits.object[i]);
+    ++k;
+  }
+  EXPECT_EQ(k, scan.points_W_m.size());
+  EXPECT_EQ(scan.hits, static_cast<int>(k));
+  EXPECT_GT(k, 5000u);
+  EXPECT_GT(misses, 5000);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, LidarTest, ::testing::Values(Backend::kBullet, Backend::kEmbree),
