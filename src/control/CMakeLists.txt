@@ -1,6 +1,7 @@
 # apfsim_control: QP solver, MPC tracker, PID cascade and mixer. Eigen only.
 add_library(apfsim_control
   qp/dense_qp.cpp
+  qp/row_extent_product.cpp
   mpc/chain_mpc.cpp
   mpc/mpc_tracker.cpp
   mpc/yaw_tracker.cpp

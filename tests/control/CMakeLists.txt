@@ -1,5 +1,6 @@
 add_executable(control_tests
   test_qp.cpp
+  test_row_extent_product.cpp
   test_mpc.cpp
   test_yaw_tracker.cpp
   test_mixer.cpp

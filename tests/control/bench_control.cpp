@@ -5,10 +5,12 @@
 #include "control/mpc/mpc_tracker.hpp"
 #include "control/pid/pid_cascade.hpp"
 #include "control/qp/dense_qp.hpp"
+#include "control/qp/row_extent_product.hpp"
 #include "quad_sim.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -184,5 +186,47 @@ void BM_MixerSaturated(benchmark::State& state) {
 BENCHMARK(BM_MixerSaturated)->Unit(benchmark::kNanosecond);
 
 }  // namespace
+
+// The MPC's constraint product A x (most_violated_row): Eigen's dense
+// product against RowExtentProduct, on a 275 x 40 staircase shaped as the
+// default chain's rows (per quantity v, a, j: 19 points 10 ms apart in the
+// second step, 15 at 50 ms up to 1.21 s and the 40 predicted states,
+// sorted by time; then 53 intersample rows). Arg 0: Eigen, 1: row extents.
+static void BM_ConstraintProduct(benchmark::State& state) {
+  std::vector<double> t;
+  for (int i = 1; i <= 19; ++i) t.push_back(0.01 + 0.01 * i);
+  for (int i = 1; i <= 15; ++i) t.push_back(0.21 + 0.05 * i + 0.001);
+  for (int i = 0; i < 40; ++i) t.push_back(0.01 + 0.2 * i);
+  std::sort(t.begin(), t.end());
+  auto inputs_before = [](double ti) { return std::min(40, 1 + static_cast<int>(std::ceil((ti - 0.01) / 0.2 - 1e-9))); };
+  std::vector<int> len;
+  for (int q = 0; q < 3; ++q) {
+    for (double ti : t) len.push_back(inputs_before(ti));
+  }
+  for (int i = 0; i < 53; ++i) len.push_back(inputs_before(t[static_cast<size_t>(21 + i)]));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  apfsim::control::RowExtentProduct::RowMatrix A =
+      apfsim::control::RowExtentProduct::RowMatrix::Zero(static_cast<Eigen::Index>(len.size()), 40);
+  for (Eigen::Index r = 0; r < A.rows(); ++r) {
+    for (int j = 0; j < len[static_cast<size_t>(r)]; ++j) A(r, j) = u(rng);
+  }
+  apfsim::control::RowExtentProduct p;
+  p.setup(A);
+  Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(40, [&] { return u(rng); });
+  Eigen::VectorXd y(A.rows());
+  const bool extents = state.range(0) == 1;
+  for (auto _ : state) {
+    if (extents) {
+      p.apply(A, x, &y);
+    } else {
+      y.noalias() = A * x;
+    }
+    benchmark::DoNotOptimize(y.data());
+    x(0) += 1e-12;
+  }
+  state.counters["multiplications"] = static_cast<double>(extents ? p.multiplications() : A.size());
+}
+BENCHMARK(BM_ConstraintProduct)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 
 BENCHMARK_MAIN();

@@ -69,6 +69,7 @@ Status DenseQpSolver::setup(const Eigen::MatrixXd& H, const Eigen::MatrixXd& A,
     A_.row(i) = A.row(i) * row_scale_A_(i);
   }
   MA_ = Hinv_ * A_.transpose();
+  A_product_.setup(A_);
 
   settings_ = settings;
   n_ = n;
@@ -307,7 +308,7 @@ int DenseQpSolver::make_dual_feasible() {
 }
 
 bool DenseQpSolver::most_violated_row(int* row, int* side) {
-  if (mA_ > 0) sA_.noalias() = A_ * x_;
+  if (mA_ > 0) A_product_.apply(A_, x_, &sA_);
   const double tol = settings_.primal_tolerance;
   int p = -1;
   int sp = 0;

@@ -34,6 +34,7 @@
 // setup(); failure messages fit the small-string buffer) and never throws.
 #pragma once
 
+#include "control/qp/row_extent_product.hpp"
 #include "core/types.hpp"
 
 #include <Eigen/Cholesky>
@@ -158,6 +159,7 @@ class DenseQpSolver {
   Eigen::MatrixXd Hinv_;   // n x n
   Eigen::MatrixXd MA_;     // n x mA : H^-1 A'
   Eigen::VectorXd row_scale_A_;  // 1/||A_i||; A_ holds the normalised rows
+  RowExtentProduct A_product_;   // A_ x without A_'s trailing zeros (most_violated_row)
 
   // Working set.
   int k_ = 0;
