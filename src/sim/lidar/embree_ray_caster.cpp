@@ -202,6 +202,8 @@ struct EmbreeRayCaster::Impl {
   void cast_single(CastJob* job);
   void cast_stream(CastJob* job);
   void cast_packet16(CastJob* job);
+  // One packet of 16 lit lanes, lane k the ray first + k * stride.
+  void full_packet(CastJob* job, size_t first, size_t stride, RTCRayHit16* p, int* valid);
 
   // Moves the moving obstacles to their pose at t_s and rebuilds (refits) the
   // moving scene: work proportional to the moving geometry only.
@@ -375,6 +377,43 @@ void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
   for (size_t i = 0; i < n; ++i) record(moving, job->out, i, stream[i].hit.geomID, stream[i].hit.primID, stream[i].ray.tfar);
 }
 
+void EmbreeRayCaster::Impl::full_packet(CastJob* job, size_t first, size_t stride, RTCRayHit16* p, int* valid) {
+  const RaySoA& rays = *job->rays;
+  const float* dx = rays.dx.data() + first;
+  const float* dy = rays.dy.data() + first;
+  const float* dz = rays.dz.data() + first;
+  const float* tfar = rays.tfar.data() + first;
+  for (size_t k = 0; k < 16; ++k) {
+    valid[k] = -1;
+    p->ray.dir_x[k] = dx[k * stride];
+    p->ray.dir_y[k] = dy[k * stride];
+    p->ray.dir_z[k] = dz[k * stride];
+    p->ray.tfar[k] = tfar[k * stride];
+    p->ray.id[k] = static_cast<unsigned>(first + k * stride);
+    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  float* range = job->out->range_m.data() + first;
+  int* object = job->out->object.data() + first;
+  auto record_all = [&](const EmbreeLayer& layer) {
+    for (size_t k = 0; k < 16; ++k) {
+      const unsigned geom = p->hit.geomID[k];
+      if (geom == RTC_INVALID_GEOMETRY_ID) continue;
+      range[k * stride] = p->ray.tfar[k];
+      object[k * stride] = layer.object(geom, p->hit.primID[k]);
+    }
+  };
+  rtcIntersect16(valid, fixed.scene, &job->ctx, p);
+  record_all(fixed);
+  if (moving.scene == nullptr) return;
+  for (size_t k = 0; k < 16; ++k) {
+    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, moving.scene, &job->ctx, p);
+  record_all(moving);
+}
+
 void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   const size_t n = job->n;
   const bool with_moving = moving.scene != nullptr;
@@ -400,7 +439,15 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
     // elevation stay together through the BVH (about 3x fewer node visits
     // than the 16 elevations of one column, which fan out over 30 deg).
     const size_t columns = n / per_column;
-    for (size_t c0 = 0; c0 < columns; c0 += 16) {
+    size_t c0 = 0;
+    // Whole blocks of 16 columns: lane k is ray first + k * per_column, its
+    // fields read and its hit written at that fixed stride (no index
+    // array, no lane switched off). The same rays in the same lanes as the
+    // general path below.
+    for (; c0 + 16 <= columns; c0 += 16) {
+      for (size_t ch = 0; ch < per_column; ++ch) full_packet(job, c0 * per_column + ch, per_column, &p, valid);
+    }
+    for (; c0 < columns; c0 += 16) {
       const size_t cnt = std::min<size_t>(16, columns - c0);
       for (size_t ch = 0; ch < per_column; ++ch) {
         for (size_t k = 0; k < cnt; ++k) idx[k] = (c0 + k) * per_column + ch;
