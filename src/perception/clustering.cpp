@@ -27,6 +27,11 @@ inline float dist2_flann(const float* a, const float* b) {
   return d;
 }
 
+// p.allFinite() without its reduction's early exits: three compares.
+inline bool finite3(const Eigen::Vector3f& p) {
+  return std::isfinite(p.x()) & std::isfinite(p.y()) & std::isfinite(p.z());
+}
+
 // LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.
 // The histograms of every digit come from one read of the keys. Points of a
 // scan come in runs of one cell, so the histograms and the first pass keep
@@ -256,8 +261,11 @@ struct CellJoiner {
   double far2;  // AABB gap^2 above this: surely apart [m^2]
   double near2; // AABB span^2 below this: surely within tol [m^2]
 
-  void operator()(size_t a, size_t b) const {
-    const int ra = uf.find(static_cast<int>(a));
+  // *ra: the root of a, kept by the caller across a's neighbours (a union
+  // makes the smaller index the root, so the partition and every root are
+  // those of finding a afresh each time).
+  void operator()(size_t a, size_t b, int* ra_io) const {
+    const int ra = *ra_io;
     const int rb = uf.find(static_cast<int>(b));
     if (ra == rb) return;
     const float* ba = &g.box[6 * a];
@@ -272,6 +280,7 @@ struct CellJoiner {
     if (gap2 > far2) return;
     if (span2 < near2) {
       uf.unite_roots(ra, rb);
+      *ra_io = std::min(ra, rb);
       return;
     }
     for (int i = g.start[a]; i < g.start[a + 1]; ++i) {
@@ -286,6 +295,7 @@ struct CellJoiner {
       for (int j = g.start[b]; j < g.start[b + 1]; ++j) {
         if (dist2_flann(pi, &g.pts[3 * static_cast<size_t>(j)]) < r2) {
           uf.unite_roots(ra, rb);
+          *ra_io = std::min(ra, rb);
           return;
         }
       }
@@ -315,12 +325,13 @@ void join_neighbour_cells(const CellGrid& g, const std::vector<std::uint64_t>& r
   std::vector<size_t> row_ptr(row_offset.size(), 0);
   for (size_t c = 0; c < cells; ++c) {
     const std::uint64_t key = cell_key[c];
-    for (size_t q = c + 1; q < cells && cell_key[q] <= key + 2; ++q) try_join(c, q);
+    int root = try_join.uf.find(static_cast<int>(c));
+    for (size_t q = c + 1; q < cells && cell_key[q] <= key + 2; ++q) try_join(c, q, &root);
     for (size_t r = 0; r < row_offset.size(); ++r) {
       const std::uint64_t first = key + row_offset[r] - 2;
       size_t& p = row_ptr[r];
       while (p < cells && cell_key[p] < first) ++p;
-      for (size_t q = p; q < cells && cell_key[q] <= first + 4; ++q) try_join(c, q);
+      for (size_t q = p; q < cells && cell_key[q] <= first + 4; ++q) try_join(c, q, &root);
     }
   }
 }
@@ -382,7 +393,7 @@ std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& poin
   kept.reserve(points_W.size());
   const float zmin = static_cast<float>(config.ground_height_m);
   for (const auto& p : points_W) {
-    if (!p.allFinite()) continue;
+    if (!finite3(p)) continue;
     if (config.ground_removal && p.z() < zmin) continue;
     kept.push_back(p);
   }
@@ -435,7 +446,7 @@ std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector
   const auto min_p = static_cast<unsigned>(std::max(0, min_points));
   const auto max_p = static_cast<unsigned>(max_points);
   for (const auto& p : points) {
-    if (!p.allFinite()) return {};  // precondition violated (preprocess removes these)
+    if (!finite3(p)) return {};  // precondition violated (preprocess removes these)
   }
   if (backend == ClusteringBackend::kFast) {
     std::vector<std::vector<int>> out;
