@@ -202,8 +202,6 @@ struct EmbreeRayCaster::Impl {
   void cast_single(CastJob* job);
   void cast_stream(CastJob* job);
   void cast_packet16(CastJob* job);
-  // One packet of 16 lit lanes, lane k the ray first + k * stride.
-  void full_packet(CastJob* job, size_t first, size_t stride, RTCRayHit16* p, int* valid);
 
   // Moves the moving obstacles to their pose at t_s and rebuilds (refits) the
   // moving scene: work proportional to the moving geometry only.
@@ -318,13 +316,14 @@ void init_packet(const CastJob& job, RTCRayHit16* p) {
   }
 }
 
-// Lane k holds ray idx[k] (k < cnt); the other lanes are off. The fields
+// Lane k holds ray ray_of(k) (k < cnt); the other lanes are off. The fields
 // init_packet set are left as they are (a cast only writes tfar and hit).
-void fill_packet(const CastJob& job, const size_t* idx, size_t cnt, int* valid, RTCRayHit16* p) {
+template <class RayOf>
+void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRayHit16* p) {
   const RaySoA& rays = *job.rays;
   for (size_t k = 0; k < 16; ++k) {
     const bool on = k < cnt;
-    const size_t i = on ? idx[k] : 0;
+    const size_t i = on ? ray_of(k) : 0;
     valid[k] = on ? -1 : 0;
     p->ray.dir_x[k] = on ? rays.dx[i] : 1.0f;
     p->ray.dir_y[k] = on ? rays.dy[i] : 0.0f;
@@ -334,6 +333,23 @@ void fill_packet(const CastJob& job, const size_t* idx, size_t cnt, int* valid, 
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
   }
+}
+
+// One packet, lane k (k < cnt) the ray ray_of(k), cast against the static
+// layer and then, with tfar cut to its hits, against the moving one.
+template <class RayOf>
+void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
+                RTCRayHit16* p, int* valid) {
+  fill_packet(*job, cnt, ray_of, valid, p);
+  rtcIntersect16(valid, fixed.scene, &job->ctx, p);
+  for (size_t k = 0; k < cnt; ++k) record(fixed, job->out, ray_of(k), p->hit.geomID[k], p->hit.primID[k], p->ray.tfar[k]);
+  if (moving == nullptr) return;
+  for (size_t k = 0; k < 16; ++k) {
+    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect16(valid, moving->scene, &job->ctx, p);
+  for (size_t k = 0; k < cnt; ++k) record(*moving, job->out, ray_of(k), p->hit.geomID[k], p->hit.primID[k], p->ray.tfar[k]);
 }
 
 void clear_hit(RTCHit* h) {
@@ -377,62 +393,14 @@ void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
   for (size_t i = 0; i < n; ++i) record(moving, job->out, i, stream[i].hit.geomID, stream[i].hit.primID, stream[i].ray.tfar);
 }
 
-void EmbreeRayCaster::Impl::full_packet(CastJob* job, size_t first, size_t stride, RTCRayHit16* p, int* valid) {
-  const RaySoA& rays = *job->rays;
-  const float* dx = rays.dx.data() + first;
-  const float* dy = rays.dy.data() + first;
-  const float* dz = rays.dz.data() + first;
-  const float* tfar = rays.tfar.data() + first;
-  for (size_t k = 0; k < 16; ++k) {
-    valid[k] = -1;
-    p->ray.dir_x[k] = dx[k * stride];
-    p->ray.dir_y[k] = dy[k * stride];
-    p->ray.dir_z[k] = dz[k * stride];
-    p->ray.tfar[k] = tfar[k * stride];
-    p->ray.id[k] = static_cast<unsigned>(first + k * stride);
-    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
-  float* range = job->out->range_m.data() + first;
-  int* object = job->out->object.data() + first;
-  auto record_all = [&](const EmbreeLayer& layer) {
-    for (size_t k = 0; k < 16; ++k) {
-      const unsigned geom = p->hit.geomID[k];
-      if (geom == RTC_INVALID_GEOMETRY_ID) continue;
-      range[k * stride] = p->ray.tfar[k];
-      object[k * stride] = layer.object(geom, p->hit.primID[k]);
-    }
-  };
-  rtcIntersect16(valid, fixed.scene, &job->ctx, p);
-  record_all(fixed);
-  if (moving.scene == nullptr) return;
-  for (size_t k = 0; k < 16; ++k) {
-    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-  }
-  rtcIntersect16(valid, moving.scene, &job->ctx, p);
-  record_all(moving);
-}
-
 void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   const size_t n = job->n;
-  const bool with_moving = moving.scene != nullptr;
+  const EmbreeLayer* with_moving = moving.scene != nullptr ? &moving : nullptr;
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
   alignas(64) int valid[16];
   size_t idx[16];
   init_packet(*job, &p);
-  auto packet = [&](size_t cnt) {
-    fill_packet(*job, idx, cnt, valid, &p);
-    rtcIntersect16(valid, fixed.scene, &job->ctx, &p);
-    for (size_t k = 0; k < cnt; ++k) record(fixed, job->out, idx[k], p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
-    if (!with_moving) return;
-    for (size_t k = 0; k < 16; ++k) {
-      p.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      p.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-    }
-    rtcIntersect16(valid, moving.scene, &job->ctx, &p);
-    for (size_t k = 0; k < cnt; ++k) record(moving, job->out, idx[k], p.hit.geomID[k], p.hit.primID[k], p.ray.tfar[k]);
-  };
+  auto listed = [&](size_t k) { return idx[k]; };
   const size_t per_column = job->rays_per_column;
   if (per_column > 1 && n % per_column == 0) {
     // One channel over 16 consecutive columns: neighbouring azimuths at one
@@ -440,18 +408,19 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
     // than the 16 elevations of one column, which fan out over 30 deg).
     const size_t columns = n / per_column;
     size_t c0 = 0;
-    // Whole blocks of 16 columns: lane k is ray first + k * per_column, its
-    // fields read and its hit written at that fixed stride (no index
-    // array, no lane switched off). The same rays in the same lanes as the
-    // general path below.
+    // Whole blocks of 16 columns: lane k is ray first + k * per_column, read
+    // and written at that fixed stride (no index array, every lane lit).
     for (; c0 + 16 <= columns; c0 += 16) {
-      for (size_t ch = 0; ch < per_column; ++ch) full_packet(job, c0 * per_column + ch, per_column, &p, valid);
+      for (size_t ch = 0; ch < per_column; ++ch) {
+        const size_t first = c0 * per_column + ch;
+        cast_lanes(fixed, with_moving, job, 16, [=](size_t k) { return first + k * per_column; }, &p, valid);
+      }
     }
     for (; c0 < columns; c0 += 16) {
       const size_t cnt = std::min<size_t>(16, columns - c0);
       for (size_t ch = 0; ch < per_column; ++ch) {
         for (size_t k = 0; k < cnt; ++k) idx[k] = (c0 + k) * per_column + ch;
-        packet(cnt);
+        cast_lanes(fixed, with_moving, job, cnt, listed, &p, valid);
       }
     }
     return;
@@ -459,7 +428,7 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   for (size_t base = 0; base < n; base += 16) {
     const size_t cnt = std::min<size_t>(16, n - base);
     for (size_t k = 0; k < cnt; ++k) idx[k] = base + k;
-    packet(cnt);
+    cast_lanes(fixed, with_moving, job, cnt, listed, &p, valid);
   }
 }
 
