@@ -9,8 +9,9 @@ Embree packets vs Bullet's rayTest; clustering that scan with the fast
 clusterer vs PCL's EuclideanClusterExtraction; TOPP-RA at N = 100 and 1000;
 an MPC tick; a PID cascade step; a Bullet physics step. Then `apfsim run`
 (rendering off, one thread each) on S1-S4 with modified and conventional:
-real-time factor and perception ms per scan from summary.json against the
-issue's targets (100x, 0.8 ms); `apfsim batch` of 8 random forests with
+real-time factor and perception ms per scan (the median, the target's
+measure, and the mean) from summary.json against the issue's targets (100x,
+0.8 ms); `apfsim batch` of 8 random forests with
 --jobs 1 and 2 (runs per hour and their ratio, target 1.8x on 2 cores); the
 peak resident memory of a 10,000 s obstacle-free mission (target 200 MB).
 """
@@ -82,8 +83,9 @@ def main():
     for r in rows:
         print("| " + " | ".join(r) + " |")
 
-    print("\n| whole loop (apfsim run, rendering off) | status | real time | target 100x | perception ms/scan (mean) | target 0.8 ms |")
-    print("|---|---|---:|---:|---:|---:|")
+    print("\n| whole loop (apfsim run, rendering off) | status | real time | target 100x "
+          "| perception ms/scan, median | target 0.8 ms | mean |")
+    print("|---|---|---:|---:|---:|---:|---:|")
     with tempfile.TemporaryDirectory(prefix="apfsim-bench-") as tmp:
         tmp = pathlib.Path(tmp)
         for sc in ("s1_wall", "s2_small_obstacles", "s3_cylinders", "s4_maze"):
@@ -91,8 +93,9 @@ def main():
                 d = tmp / f"{sc}-{m}"
                 run_cli(apfsim, "run", ROOT / "scenarios" / f"{sc}.yaml", "--method", m, "--out", d, "--no-render")
                 s = json.loads((d / "summary.json").read_text())
-                rtf, pms = s["real_time_factor"], s["perception_ms_per_scan"]
-                print(f"| {sc} {m} | {s['status']} | {rtf:.0f}x | {rtf / 100:.2f} | {pms:.2f} | {0.8 / pms:.2f} |")
+                rtf, pms, med = s["real_time_factor"], s["perception_ms_per_scan"], s["perception_ms_per_scan_median"]
+                print(f"| {sc} {m} | {s['status']} | {rtf:.0f}x | {rtf / 100:.2f} | {med:.2f} | {0.8 / med:.2f} "
+                      f"| {pms:.2f} |")
 
         print("\n| batch, random_forest seeds 1-8, modified and conventional (16 runs, --log-rate 10) | wall | runs per hour | vs --jobs 1 |")
         print("|---|---:|---:|---:|")

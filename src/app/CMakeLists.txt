@@ -1,7 +1,7 @@
 # The apfsim command line. The run loop and outputs live in a library so the
 # integration tests drive exactly what the executable runs.
 add_library(apfsim_app STATIC
-  batch_jobs.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp commands_batch.cpp
+  batch_jobs.cpp batch_queue.cpp batch_merge.cpp batch_report.cpp batch_runner.cpp cli.cpp commands.cpp commands_batch.cpp
   commands_flight.cpp commands_view.cpp commands_world.cpp files.cpp flight.cpp flight_io.cpp flight_names.cpp flight_stack.cpp json_io.cpp log_file.cpp output_json.cpp
   moving_view.cpp report.cpp reproduce.cpp replay.cpp run_dir.cpp run_dir_read.cpp run_metrics.cpp run_series.cpp sensing.cpp summary_json.cpp)
 # `apfsim reproduce` finds the paper's scenario files here by default.

@@ -1,6 +1,7 @@
 // Running a batch: the job list against what is complete, the worker threads and the progress line.
 #include "app/batch.hpp"
 #include "app/batch_internal.hpp"
+#include "app/batch_queue.hpp"
 
 #include "app/files.hpp"
 #include "app/log_file.hpp"
@@ -21,6 +22,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -176,6 +178,8 @@ class BatchRun {
   // Flies job i and writes its run directory; false to stop this worker.
   bool run_job(size_t i);
   void worker();
+  // The group (scenario and method) of each pending run, numbered in order of first appearance.
+  std::vector<size_t> todo_groups() const;
 
   const BatchOptions& o_;
   std::mutex load_mu_;    // loading is serialized: urdfdom's log level and assimp are process-wide
@@ -185,7 +189,7 @@ class BatchRun {
   std::vector<size_t> todo_;
   std::optional<Progress> progress_;
   int jobs_n_ = 1;
-  std::atomic<size_t> next_{0};
+  std::optional<BatchQueue> queue_;  // over todo_
   std::atomic<int> write_failures_{0};
   std::mutex done_mu_;
   std::condition_variable done_cv_;
@@ -306,10 +310,24 @@ bool BatchRun::run_job(size_t i) {
   return true;
 }
 
+std::vector<size_t> BatchRun::todo_groups() const {
+  std::map<std::pair<std::string, std::string>, size_t> ids;
+  std::vector<size_t> group_of;
+  for (const size_t i : todo_) {
+    const auto key = std::make_pair(jobs_[i].scenario_path, method_name(jobs_[i].method));
+    group_of.push_back(ids.emplace(key, ids.size()).first->second);
+  }
+  return group_of;
+}
+
 void BatchRun::worker() {
   while (!interrupted()) {
-    const size_t t = next_.fetch_add(1);
-    if (t >= todo_.size() || !run_job(todo_[t])) break;
+    const std::optional<size_t> t = queue_->next();
+    if (!t) break;
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool go_on = run_job(todo_[*t]);
+    queue_->finished(*t, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (!go_on) break;
   }
   std::lock_guard<std::mutex> l(done_mu_);
   --running_;
@@ -319,6 +337,7 @@ void BatchRun::worker() {
 void BatchRun::run_pending() {
   const int workers =
       static_cast<int>(std::min<size_t>(static_cast<size_t>(jobs_n_), std::max<size_t>(1, todo_.size())));
+  queue_.emplace(todo_groups());
   std::vector<std::thread> pool;
   running_ = todo_.empty() ? 0 : workers;
   if (!todo_.empty()) {

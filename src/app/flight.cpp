@@ -127,6 +127,7 @@ class FlightLoop {
   bool moving_ = false;          // the world has moving obstacles: obstacles.csv
   long obstacle_log_every_ = 10;  // ticks between obstacles.csv rows (10 Hz)
   double perception_s_ = 0.0;
+  std::vector<float> scan_s_;  // each scan's wall time, for the median (4 bytes a scan)
   bool fault_pending_ = false;
   const Mat3 R_BS_ = Mat3::Identity();  // lidar link axes = body axes
 };
@@ -241,7 +242,9 @@ void FlightLoop::perceive(long k, double t, const VehicleState& x) {
   const Mat3 R_WB = x.q_WB.toRotationMatrix();
   const Vec3 p_lidar = x.p_W_m + R_WB * vehicle_.params.p_B_lidar_m;
   obstacles_ = sensing_->scan(p_lidar, R_WB * R_BS_, t);
-  perception_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double scan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  perception_s_ += scan_s;
+  scan_s_.push_back(static_cast<float>(scan_s));
   if (options_.on_cloud) options_.on_cloud(sum_.scans, t, sensing_->last_scan().points_W_m);
   for (const perception::Track& tr : sensing_->tracks()) {
     if (tr.misses == 0) out_->track_log.push_back({t, tr.id, tr.p_W_m, tr.v_W_mps, tr.points});
@@ -463,6 +466,7 @@ void FlightLoop::finish() {
     sum_.message = std::to_string(replanner_.failures()) + " re-plan(s) failed, the last: " + replanner_.last_error();
   }
   if (sum_.scans > 0) sum_.perception_ms_per_scan = 1e3 * perception_s_ / sum_.scans;
+  sum_.perception_ms_per_scan_median = 1e3 * median(&scan_s_);
   if (sensing_) out_->last_cloud = sensing_->last_scan().points_W_m;
   out_->series = std::move(series_).finish();
   sum_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start_).count();

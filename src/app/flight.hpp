@@ -80,7 +80,8 @@ struct RunSummary {
   int collision_obstacle = -2;
   double time_limit_s = 0;
   int scans = 0;
-  double perception_ms_per_scan = 0;
+  double perception_ms_per_scan = 0;         // mean wall time of a scan (ray cast, clustering, tracking)
+  double perception_ms_per_scan_median = 0;  // its median over the run
   double approach_reversals = 0;
   int replans = 0;  // mission.replan: new plans made after an avoidance
 };

@@ -76,6 +76,15 @@ bool RunMetrics::oscillation() const {
   return activations_ >= kMinActivations && reversals_ >= kMinReversals && stalled;
 }
 
+double median(std::vector<float>* v) {
+  if (v->empty()) return 0.0;
+  const auto h = static_cast<std::ptrdiff_t>(v->size() / 2);
+  std::nth_element(v->begin(), v->begin() + h, v->end());
+  const double hi = v->begin()[h];
+  if (v->size() % 2 == 1) return hi;
+  return 0.5 * (hi + static_cast<double>(*std::max_element(v->begin(), v->begin() + h)));
+}
+
 bool RunMetrics::returned_to_trajectory() const {
   return activations_ > 0 && since_off_ >= 0 && near_best_s_ >= kReturnHold_s;
 }

@@ -86,4 +86,8 @@ class RunMetrics {
   double near_run_s_ = 0.0, near_best_s_ = 0.0;
 };
 
+// The median of *v (the mean of the middle two for an even count); 0 for
+// none. Reorders *v. (The run's median wall time per scan.)
+double median(std::vector<float>* v);
+
 }  // namespace apfsim::app

@@ -47,6 +47,7 @@ const std::vector<Field>& fields() {
       {"collision_obstacle", &RunSummary::collision_obstacle},
       {"scans", &RunSummary::scans},
       {"perception_ms_per_scan", &RunSummary::perception_ms_per_scan},
+      {"perception_ms_per_scan_median", &RunSummary::perception_ms_per_scan_median},
       {"approach_reversals", &RunSummary::approach_reversals},
       {"replans", &RunSummary::replans},
   };

@@ -72,9 +72,12 @@ std::vector<std::string> rows_without_timing(const fs::path& csv) {
   const auto header = split_line(line);
   std::set<size_t> drop;
   for (size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "wall_time_s" || header[i] == "real_time_factor" || header[i] == "perception_ms_per_scan") drop.insert(i);
+    if (header[i] == "wall_time_s" || header[i] == "real_time_factor" || header[i] == "perception_ms_per_scan" ||
+        header[i] == "perception_ms_per_scan_median") {
+      drop.insert(i);
+    }
   }
-  EXPECT_EQ(drop.size(), 3u);
+  EXPECT_EQ(drop.size(), 4u);
   std::vector<std::string> rows;
   while (std::getline(in, line)) {
     const auto cells = split_line(line);

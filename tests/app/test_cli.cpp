@@ -129,7 +129,8 @@ TEST(Cli, LogRateThinsTheLogAndKeepsItsLastRow) {
   EXPECT_EQ(fb, expect);
   // The run is the same; its images redraw from the thinned log.
   auto strip = [](std::string j) {
-    for (const char* k : {"\"wall_time_s\"", "\"real_time_factor\"", "\"perception_ms_per_scan\""}) {
+    for (const char* k : {"\"wall_time_s\"", "\"real_time_factor\"", "\"perception_ms_per_scan\"",
+                          "\"perception_ms_per_scan_median\""}) {
       const size_t at = j.find(k);
       if (at != std::string::npos) j.erase(at, j.find('\n', at) - at);
     }

@@ -55,6 +55,7 @@ TEST(Flight, SameSeedSameRunWithSensorNoise) {
     m.wall_time_s = 0;
     m.real_time_factor = 0;
     m.perception_ms_per_scan = 0;
+    m.perception_ms_per_scan_median = 0;
     return app::summary_json(m);
   };
   EXPECT_EQ(strip(a.summary), strip(b.summary));

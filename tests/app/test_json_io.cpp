@@ -55,6 +55,7 @@ app::RunSummary random_summary(std::mt19937_64& g) {
   s.perception_ms_per_scan = num();
   s.approach_reversals = num();
   s.replans = i(g);
+  s.perception_ms_per_scan_median = num();
   return s;
 }
 
@@ -151,12 +152,12 @@ TEST(SummaryJson, GivenRandomSummariesWhenWrittenAndReadThenTheSameSummary) {
 
 TEST(SummaryJson, GivenKeysThenFileOrderAndOneLinePerKey) {
   const std::vector<std::string>& keys = app::summary_keys();
-  ASSERT_EQ(keys.size(), 27u);
+  ASSERT_EQ(keys.size(), 28u);
   EXPECT_EQ(keys.front(), "scenario");
   EXPECT_EQ(keys[3], "status");
   EXPECT_EQ(keys.back(), "replans");
   const std::string text = app::summary_json(app::RunSummary{});
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 29);  // { , 27 keys , }
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 30);  // { , 28 keys , }
   EXPECT_EQ(text.rfind("{\n  \"scenario\": \"\",\n  \"method\": \"modified\",\n  \"seed\": 1,\n", 0), 0u) << text;
 }
 

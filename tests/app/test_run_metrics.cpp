@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <vector>
 
 using namespace apfsim;
 using app::MetricSample;
@@ -131,4 +134,26 @@ TEST(RunMetrics, GivenASecondActivationThenOnlyTheStretchAfterTheLastCounts) {
   for (; k < 600; ++k) m.add(at(k, Vec3(0, 3, 2), Vec3::Zero(), true));  // active again
   for (; k < 700; ++k) m.add(at(k, Vec3(0, 3, 2)));        // and never back
   EXPECT_FALSE(m.returned_to_trajectory());
+}
+
+TEST(RunMetrics, MedianIsTheMiddleValueOrTheMeanOfTheMiddleTwo) {
+  std::vector<float> none;
+  EXPECT_EQ(app::median(&none), 0.0);
+  std::vector<float> odd = {5.0f, 1.0f, 4.0f, 2.0f, 3.0f};
+  EXPECT_EQ(app::median(&odd), 3.0);
+  std::vector<float> even = {0.004f, 0.001f, 0.003f, 0.002f};
+  EXPECT_DOUBLE_EQ(app::median(&even), 0.5 * (double{0.002f} + double{0.003f}));
+  std::vector<float> one = {7.0f};
+  EXPECT_EQ(app::median(&one), 7.0);
+  // Against sorting, over random lengths and values with repeats.
+  std::mt19937 rng(3);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<float> v(1 + rng() % 50);
+    for (float& x : v) x = static_cast<float>(rng() % 20) * 0.25f;
+    std::vector<float> s = v;
+    std::sort(s.begin(), s.end());
+    const size_t n = s.size();
+    const double expect = n % 2 ? s[n / 2] : 0.5 * (double{s[n / 2 - 1]} + double{s[n / 2]});
+    EXPECT_EQ(app::median(&v), expect) << "n = " << n;
+  }
 }

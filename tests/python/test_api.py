@@ -16,7 +16,7 @@ S3 = scenario("s3_cylinders.yaml")
 FOREST = scenario("random_forest.yaml")
 
 # summary.json fields that measure the machine, not the flight.
-TIMING = {"wall_time_s", "real_time_factor", "perception_ms_per_scan"}
+TIMING = {"wall_time_s", "real_time_factor", "perception_ms_per_scan", "perception_ms_per_scan_median"}
 
 
 def test_load_scenario_gives_every_resolved_key_by_attribute_and_dotted_name(tmp_path, cli):
