@@ -35,6 +35,9 @@ Status Sensing::create(const scenario::Scenario& s, const sim::PhysicsWorld* phy
   }
   sensing->clustering_ = clustering_config(s);
   sensing->backend_ = s.perception.backend;
+  if (std::string e; !perception::backend_available(sensing->backend_, &e)) {
+    return Status::Error(Status::Code::kInvalidInput, "perception.backend: " + e);
+  }
   sensing->tracker_ = perception::ClusterTracker(s.perception.tracking);
   // The sensor's noise stream is its own, derived from the scenario seed.
   sensing->rng_.seed(s.seed * 0x9E3779B97F4A7C15ULL + 0x5EED);

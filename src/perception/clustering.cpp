@@ -439,6 +439,10 @@ std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& poin
   return out;
 }
 
+bool backend_available(ClusteringBackend backend, std::string* error) {
+  return backend != ClusteringBackend::kPcl || internal::pcl_module(error) != nullptr;
+}
+
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector3f>& points, double tolerance_m,
                                                  int min_points, int max_points, ClusteringBackend backend) {
   const float tol_f = static_cast<float>(tolerance_m);

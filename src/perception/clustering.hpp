@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 
+#include <string>
 #include <vector>
 
 namespace apfsim::perception {
@@ -39,6 +40,10 @@ enum class ClusteringBackend {
 // both back ends, so they cluster the same cloud).
 std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W,
                                         const ClusteringConfig& config);
+
+// True if `backend` can run in this process; false with *error if not (the
+// PCL back end is a module loaded on first use: internal/pcl_clustering.hpp).
+bool backend_available(ClusteringBackend backend, std::string* error);
 
 // Euclidean clustering of `points` (no preprocessing). Each cluster lists its
 // point indices in increasing order; clusters are ordered by their smallest

@@ -1,3 +1,5 @@
+// The PCL reference back end, built as the module libapfsim_pcl.so
+// (internal/pcl_clustering.hpp).
 #include "perception/internal/pcl_clustering.hpp"
 
 #include <pcl/point_cloud.h>
@@ -9,7 +11,7 @@
 
 namespace apfsim::perception::internal {
 
-std::vector<std::vector<int>> pcl_euclidean_clusters(const std::vector<Eigen::Vector3f>& points,
+std::vector<std::vector<int>> pcl_clusters_in_module(const std::vector<Eigen::Vector3f>& points,
                                                      float tolerance_m, unsigned min_points,
                                                      unsigned max_points) {
   std::vector<std::vector<int>> out;
@@ -43,3 +45,7 @@ std::vector<std::vector<int>> pcl_euclidean_clusters(const std::vector<Eigen::Ve
 }
 
 }  // namespace apfsim::perception::internal
+
+extern "C" __attribute__((visibility("default"))) apfsim::perception::internal::PclClusters apfsim_pcl_clusters_v1() {
+  return &apfsim::perception::internal::pcl_clusters_in_module;
+}

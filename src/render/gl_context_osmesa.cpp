@@ -1,5 +1,7 @@
 // OSMesa back end of GlContext. The only file that includes GL/osmesa.h.
+// Part of the module libapfsim_gl.so (scene_gl.hpp).
 #include "render/gl_context.hpp"
+#include "render/scene_gl.hpp"
 
 #include <GL/osmesa.h>
 #include <GL/gl.h>
@@ -44,7 +46,9 @@ class OsMesaContext final : public GlContext {
 
 }  // namespace
 
-Status create_osmesa_context(int width, int height, std::unique_ptr<GlContext>* out) {
+namespace detail {
+
+Status osmesa_context(int width, int height, std::unique_ptr<GlContext>* out) {
   if (!out) return Status::Error(Status::Code::kInvalidInput, "create_osmesa_context: null output");
   if (width <= 0 || height <= 0) {
     return Status::Error(Status::Code::kInvalidInput, "create_osmesa_context: size must be positive, got " +
@@ -74,8 +78,6 @@ Status create_osmesa_context(int width, int height, std::unique_ptr<GlContext>* 
   return Status::Ok();
 }
 
-Status create_offscreen_context(int width, int height, std::unique_ptr<GlContext>* out) {
-  return create_osmesa_context(width, height, out);
-}
+}  // namespace detail
 
 }  // namespace apfsim::render

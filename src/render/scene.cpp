@@ -2,14 +2,14 @@
 // planes, draws the GL passes into an offscreen context (supersampled) and
 // resolves the image; write_scene_png() adds the auto camera and the PNG.
 // Extents: scene_bounds.cpp; framing: scene_camera.cpp; tessellation:
-// scene_geometry.cpp; GL passes: scene_draw.cpp; context: gl_context.hpp.
+// scene_geometry.cpp; GL passes: scene_draw.cpp, in the module loaded on the
+// first render (scene_gl.hpp); context: gl_context.hpp.
 #include "render/scene.hpp"
 
 #include "render/cairo_util.hpp"
-#include "render/gl_context.hpp"
 #include "render/scene_bounds.hpp"
-#include "render/scene_draw.hpp"
 #include "render/scene_geometry.hpp"
+#include "render/scene_gl.hpp"
 
 #include <algorithm>
 #include <memory>
@@ -100,17 +100,12 @@ Status render_scene_impl(const SceneSpec& spec, const Camera& camera, const Scen
   clip_planes(spec, grid, camera, &z_near, &z_far);
 
   const int W = opt.width * ss, H = opt.height * ss;
-  std::unique_ptr<GlContext> ctx;
-  st = create_offscreen_context(W, H, &ctx);
-  if (!st.ok()) return st;
-  detail::begin_frame(W, H, opt.background, camera, z_near, z_far);
-  detail::draw_opaque(spec, geo, grid, camera);
-  detail::draw_lines_and_points(spec, opt, geo, grid, ss);
-  detail::draw_ghosts(spec, geo);
+  std::string e;
+  const detail::GlBackend* gl = detail::gl_backend(&e);
+  if (!gl) return Status::Error(Status::Code::kInternal, e);
   Image big;
-  st = detail::read_frame(W, H, &big);
+  st = gl->draw_frame(spec, opt, geo, grid, camera, W, H, ss, z_near, z_far, &big);
   if (!st.ok()) return st;
-  ctx.reset();
   return resolve_image(&big, ss, spec.title, out);
 }
 

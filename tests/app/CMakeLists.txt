@@ -1,5 +1,5 @@
 # Integration tests: the closed loop as the apfsim executable runs it.
-add_executable(app_tests test_batch_queue.cpp test_flight.cpp test_moving_obstacles.cpp test_json_io.cpp test_apf_frame.cpp test_reproduce.cpp test_run_metrics.cpp test_paper_scenarios.cpp test_cli.cpp test_batch.cpp test_replan.cpp test_methods.cpp test_log_stream.cpp test_floating_origin.cpp test_replay.cpp)
+add_executable(app_tests test_batch_queue.cpp test_modules.cpp test_flight.cpp test_moving_obstacles.cpp test_json_io.cpp test_apf_frame.cpp test_reproduce.cpp test_run_metrics.cpp test_paper_scenarios.cpp test_cli.cpp test_batch.cpp test_replan.cpp test_methods.cpp test_log_stream.cpp test_floating_origin.cpp test_replay.cpp)
 target_link_libraries(app_tests PRIVATE apfsim_app GTest::gtest_main)
 target_compile_definitions(app_tests PRIVATE
   APFSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
