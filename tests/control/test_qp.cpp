@@ -273,5 +273,42 @@ TEST(DenseQp, IterationLimitReturnsBestIterate) {
   EXPECT_LE(r.iterations, 1);
 }
 
+
+// check_solve_inputs folds its scans into one pass per pair of vectors; the
+// verdicts and their order are those of checking one after the other: a NaN
+// anywhere (or a non-finite g) first, then lb > ub, then lA > uA.
+TEST(DenseQp, InputChecksReportNaNFirstThenCrossedBoundsThenCrossedRows) {
+  DenseQpSolver s;
+  MatrixXd A(2, 3);
+  A << 1, 1, 0, 0, 1, 1;
+  ASSERT_TRUE(s.setup(MatrixXd::Identity(3, 3), A).ok());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const VectorXd g = VectorXd::Zero(3), lb = -VectorXd::Ones(3), ub = VectorXd::Ones(3);
+  const VectorXd lA = -VectorXd::Ones(2), uA = VectorXd::Ones(2);
+  QpResult r;
+  auto solve = [&](VectorXd g2, VectorXd lb2, VectorXd ub2, VectorXd lA2, VectorXd uA2) {
+    const Status st = s.solve(g2, lb2, ub2, lA2, uA2, &r);
+    return std::make_pair(st.code, st.message);
+  };
+  using C = Status::Code;
+  EXPECT_EQ(solve(g, lb, ub, lA, uA).first, C::kOk);
+  VectorXd crossed_b = ub, crossed_A = uA, nan_A = uA, inf_g = g, inf_b = ub;
+  crossed_b(2) = -2.0;
+  crossed_A(1) = -2.0;
+  nan_A(1) = nan;
+  inf_g(0) = kInf;
+  inf_b(0) = kInf;
+  EXPECT_EQ(solve(g, lb, crossed_b, lA, nan_A), std::make_pair(C::kNonFinite, std::string("qp: NaN input")));
+  EXPECT_EQ(solve(inf_g, lb, ub, lA, uA), std::make_pair(C::kNonFinite, std::string("qp: NaN input")));
+  EXPECT_EQ(solve(g, lb, crossed_b, lA, crossed_A), std::make_pair(C::kInfeasible, std::string("qp: lb > ub")));
+  EXPECT_EQ(solve(g, lb, ub, lA, crossed_A), std::make_pair(C::kInfeasible, std::string("qp: lA > uA")));
+  EXPECT_EQ(solve(g, lb, inf_b, lA, uA).first, C::kOk);  // an infinite bound is no bound
+  for (int i = 0; i < 3; ++i) {
+    VectorXd nan_lb = lb;
+    nan_lb(i) = nan;
+    EXPECT_EQ(solve(g, nan_lb, ub, lA, uA).first, C::kNonFinite) << i;
+  }
+}
+
 }  // namespace
 }  // namespace apfsim::control

@@ -13,11 +13,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 bool all_finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
 // NaN-free check for bounds: +-inf allowed, NaN not.
-bool no_nan(const Eigen::VectorXd& v) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) {
-    if (std::isnan(v(i))) return false;
+// Over the pairs (l_i, u_i): *nan if any is NaN, *crossed if any l_i > u_i.
+// One branch-free pass (it runs for every solve of every chain at 100 Hz).
+void check_pairs(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool* nan, bool* crossed) {
+  const double* a = l.data();
+  const double* b = u.data();
+  bool n = false, c = false;
+  for (Eigen::Index i = 0; i < l.size(); ++i) {
+    n |= std::isnan(a[i]) | std::isnan(b[i]);
+    c |= a[i] > b[i];
   }
-  return true;
+  *nan = *nan || n;
+  *crossed = *crossed || c;
 }
 }  // namespace
 
@@ -240,15 +247,13 @@ Status DenseQpSolver::check_solve_inputs(const Eigen::VectorXd& g, const Eigen::
       uA.size() != mA_) {
     return Status::Error(Status::Code::kInvalidInput, "qp: bad sizes");
   }
-  if (!g.allFinite() || !no_nan(lb) || !no_nan(ub) || !no_nan(lA) || !no_nan(uA)) {
-    return Status::Error(Status::Code::kNonFinite, "qp: NaN input");
-  }
-  for (int i = 0; i < n_; ++i) {
-    if (lb(i) > ub(i)) return Status::Error(Status::Code::kInfeasible, "qp: lb > ub");
-  }
-  for (int i = 0; i < mA_; ++i) {
-    if (lA(i) > uA(i)) return Status::Error(Status::Code::kInfeasible, "qp: lA > uA");
-  }
+  bool nan = !g.allFinite(), crossed_b = false, crossed_A = false;
+  check_pairs(lb, ub, &nan, &crossed_b);
+  check_pairs(lA, uA, &nan, &crossed_A);
+  // The order of the checks: a NaN anywhere first, then the bounds, then the rows.
+  if (nan) return Status::Error(Status::Code::kNonFinite, "qp: NaN input");
+  if (crossed_b) return Status::Error(Status::Code::kInfeasible, "qp: lb > ub");
+  if (crossed_A) return Status::Error(Status::Code::kInfeasible, "qp: lA > uA");
   return Status::Ok();
 }
 
