@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <string>
@@ -307,6 +308,38 @@ TEST(DenseQp, InputChecksReportNaNFirstThenCrossedBoundsThenCrossedRows) {
     VectorXd nan_lb = lb;
     nan_lb(i) = nan;
     EXPECT_EQ(solve(g, nan_lb, ub, lA, uA).first, C::kNonFinite) << i;
+  }
+}
+
+
+// Without the dual report a solver gives the same plans bit for bit, the
+// same iteration counts and the same warm starts over a sequence of solves
+// (the MPC's use), and says plainly that it reported nothing else.
+TEST(DenseQp, WithoutTheDualReportEverySolveIsTheSameBitForBit) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> nd(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomQp q = make_random_qp(rng, 8 + trial % 5, 6 + trial % 7, 3.0);
+    QpSettings quiet;
+    quiet.report_dual_and_objective = false;
+    DenseQpSolver full, lean;
+    ASSERT_TRUE(full.setup(q.H, q.A).ok());
+    ASSERT_TRUE(lean.setup(q.H, q.A, quiet).ok());
+    QpResult rf, rl;
+    for (int k = 0; k < 10; ++k) {
+      for (int i = 0; i < q.g.size(); ++i) q.g(i) += nd(rng);
+      const Status sf = full.solve(q.g, q.lb, q.ub, q.lA, q.uA, &rf, k > 0);
+      const Status sl = lean.solve(q.g, q.lb, q.ub, q.lA, q.uA, &rl, k > 0);
+      ASSERT_EQ(sf.code, sl.code);
+      ASSERT_EQ(rf.x.size(), rl.x.size());
+      EXPECT_EQ(0, std::memcmp(rf.x.data(), rl.x.data(), sizeof(double) * static_cast<size_t>(rf.x.size())));
+      EXPECT_EQ(rf.iterations, rl.iterations);
+      EXPECT_EQ(rf.active_rows, rl.active_rows);
+      EXPECT_EQ(rl.y_box.size(), 0);
+      EXPECT_EQ(rl.y_A.size(), 0);
+      EXPECT_TRUE(std::isnan(rl.objective));
+      EXPECT_EQ(rf.y_box.size(), q.g.size());
+    }
   }
 }
 

@@ -273,11 +273,7 @@ void ChainMpc::size_work_vectors(int mc, const Eigen::VectorXd& rho) {
   plan_z_.setZero(N);
   // Pre-size the results so that no tick allocates.
   res_.x.setZero(N);
-  res_.y_box.setZero(N);
-  res_.y_A.setZero(mc);
   res_soft_.x.setZero(ns);
-  res_soft_.y_box.setZero(ns);
-  res_soft_.y_A.setZero(2 * mc);
 }
 
 Status ChainMpc::build() {
@@ -305,6 +301,7 @@ Status ChainMpc::build() {
   QpSettings qs;
   qs.max_iterations = c.max_qp_iterations;
   qs.primal_tolerance = c.qp_primal_tolerance;
+  qs.report_dual_and_objective = false;  // only the plan is used
   Status s = hard_.setup(H, C, qs);
   if (!s.ok()) return Status::Error(s.code, "mpc: hard QP setup: " + s.message);
 

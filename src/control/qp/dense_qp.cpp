@@ -221,6 +221,13 @@ void DenseQpSolver::refine_working_set_eqp(const Eigen::VectorXd& g) {
 
 void DenseQpSolver::finalize(const Eigen::VectorXd& g, QpResult* result) {
   result->x = x_;
+  result->active_rows = k_;
+  if (!settings_.report_dual_and_objective) {
+    result->y_box.resize(0);
+    result->y_A.resize(0);
+    result->objective = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
   result->y_box.setZero(n_);
   result->y_A.setZero(mA_);
   for (int a = 0; a < k_; ++a) {
@@ -234,7 +241,6 @@ void DenseQpSolver::finalize(const Eigen::VectorXd& g, QpResult* result) {
   }
   z_.noalias() = H_ * x_;
   result->objective = 0.5 * x_.dot(z_) + g.dot(x_);
-  result->active_rows = k_;
 }
 
 // Per-solve messages are at most 15 characters: they fit std::string's small

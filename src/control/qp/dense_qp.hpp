@@ -55,13 +55,18 @@ struct QpSettings {
   // (rows with finite ranges). Any violated row keeps the method exact; this
   // rule needs ~2x fewer active-set changes on MPC problems from a cold start.
   bool select_relative_to_range = true;
+  // Fill QpResult's multipliers (y_box, y_A) and objective. Off, they are
+  // left empty (size 0) and NaN, which saves a zero-fill of n + mA doubles
+  // and an n x n product per solve; x, the working set and every later
+  // solve are the same. The MPC reads only x.
+  bool report_dual_and_objective = true;
 };
 
 struct QpResult {
   Status status;                 // kOk, kNotConverged, kInfeasible, kInvalidInput, kNonFinite
   int iterations = 0;            // active-set changes made in this solve
   Eigen::VectorXd x;             // solution (best iterate if not kOk)
-  Eigen::VectorXd y_box;         // multipliers of the box rows (size n)
+  Eigen::VectorXd y_box;         // multipliers of the box rows (size n; see report_dual_and_objective)
   Eigen::VectorXd y_A;           // multipliers of the general rows (size mA)
   double objective = 0.0;        // 1/2 x'Hx + g'x at x
   int active_rows = 0;           // size of the final working set

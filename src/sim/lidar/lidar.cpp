@@ -5,6 +5,22 @@
 
 namespace apfsim::sim {
 
+namespace {
+
+// The returns Lidar::scan keeps without noise: a hit at a range in (0, max].
+size_t count_returns(const RayHits& hits, double range_max) {
+  const float* range = hits.range_m.data();
+  const int* object = hits.object.data();
+  size_t count = 0;
+  for (size_t i = 0; i < hits.range_m.size(); ++i) {
+    const double r = range[i];
+    count += static_cast<size_t>((object[i] != kNoHit) & (r > 0.0) & (r <= range_max));
+  }
+  return count;
+}
+
+}  // namespace
+
 Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
     : config_(config), pattern_(config), caster_(std::move(caster)) {
   if (!caster_) throw std::invalid_argument("Lidar: null ray caster");
@@ -18,13 +34,19 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
 
   out->origin_W_m = p_W_m;
   out->rays = pattern_.rays();
-  // Sized once for every ray and cut to the returns kept: written by index,
-  // not pushed, in this hot loop.
+  // Sized for the returns kept before the hot loop, which writes by index
+  // rather than pushing. Without noise the returns are counted first (the
+  // loop's own test), so that the vectors change size by the difference
+  // from the last scan instead of growing to every ray, zero-filled, and
+  // shrinking back (about 290 KB of zeroes a scan in an open world); with
+  // noise they are sized for every ray and cut after the loop.
   const size_t n = hits_.range_m.size();
-  out->points_W_m.resize(n);
-  out->ring.resize(n);
-  out->range_m.resize(n);
-  out->object.resize(n);
+  const double range_max = config_.range_max_m;
+  const size_t size = noisy ? n : count_returns(hits_, range_max);
+  out->points_W_m.resize(size);
+  out->ring.resize(size);
+  out->range_m.resize(size);
+  out->object.resize(size);
 
   std::normal_distribution<double> noise(0.0, noisy ? config_.noise_std_m : 1.0);
   // Plain pointers: writes through out's vectors could otherwise alias
@@ -37,7 +59,6 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   float* range_out = out->range_m.data();
   int* object_out = out->object.data();
   const size_t channels = static_cast<size_t>(pattern_.channels());
-  const double range_max = config_.range_max_m;
   size_t kept = 0;
   // ch = i % channels, counted rather than divided.
   for (size_t i = 0, ch = 0; i < n; ++i, ch = ch + 1 == channels ? 0 : ch + 1) {
