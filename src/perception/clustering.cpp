@@ -29,7 +29,10 @@ inline float dist2_flann(const float* a, const float* b) {
 
 // p.allFinite() without its reduction's early exits: three compares.
 inline bool finite3(const Eigen::Vector3f& p) {
-  return std::isfinite(p.x()) & std::isfinite(p.y()) & std::isfinite(p.z());
+  // int operands: a bitwise and of three flags, no short circuit (clang's
+  // -Wbitwise-instead-of-logical asks for the casts).
+  return (static_cast<int>(std::isfinite(p.x())) & static_cast<int>(std::isfinite(p.y())) &
+          static_cast<int>(std::isfinite(p.z()))) != 0;
 }
 
 // LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.

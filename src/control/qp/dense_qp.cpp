@@ -20,7 +20,7 @@ void check_pairs(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool* nan, 
   const double* b = u.data();
   bool n = false, c = false;
   for (Eigen::Index i = 0; i < l.size(); ++i) {
-    n |= std::isnan(a[i]) | std::isnan(b[i]);
+    n |= (static_cast<int>(std::isnan(a[i])) | static_cast<int>(std::isnan(b[i]))) != 0;
     c |= a[i] > b[i];
   }
   *nan = *nan || n;
