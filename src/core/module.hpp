@@ -13,7 +13,9 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace apfsim::core {
@@ -55,5 +57,27 @@ inline void* open_module_entry(const std::string& file_name, const std::string& 
   *error = "cannot load " + file_name + " (" + tried + "); set " + env_var + " to its path";
   return nullptr;
 }
+
+// One module's entry point, opened on the first call (thread-safe); the
+// same answer, or the same error, on every later call.
+class LazyModule {
+ public:
+  LazyModule(std::string file_name, std::string build_path, const char* env_var, const char* entry)
+      : file_(std::move(file_name)), build_path_(std::move(build_path)), env_(env_var), entry_(entry) {}
+
+  void* entry(const void* anchor, std::string* error) {
+    std::call_once(once_, [&] { f_ = open_module_entry(file_, build_path_, env_, anchor, entry_, &error_); });
+    if (!f_ && error) *error = error_;
+    return f_;
+  }
+
+ private:
+  std::string file_, build_path_;
+  const char* env_;
+  const char* entry_;
+  std::once_flag once_;
+  void* f_ = nullptr;
+  std::string error_;
+};
 
 }  // namespace apfsim::core

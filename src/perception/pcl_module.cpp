@@ -3,7 +3,6 @@
 
 #include "core/module.hpp"
 
-#include <mutex>
 #include <stdexcept>
 
 #ifndef APFSIM_PCL_MODULE_BUILD_PATH
@@ -13,19 +12,13 @@
 namespace apfsim::perception::internal {
 
 PclClusters pcl_module(std::string* error) {
-  static std::once_flag once;
-  static PclClusters f = nullptr;
-  static std::string load_error;
-  std::call_once(once, [] {
-    using Entry = PclClusters (*)();
-    std::string e;
-    auto entry = reinterpret_cast<Entry>(core::open_module_entry(
-        "libapfsim_pcl.so", APFSIM_PCL_MODULE_BUILD_PATH, "APFSIM_PCL_MODULE",
-        reinterpret_cast<const void*>(&pcl_module), "apfsim_pcl_clusters_v1", &e));
-    f = entry ? entry() : nullptr;
-    if (!f) load_error = "perception: the PCL back end: " + e;
-  });
-  if (!f && error) *error = load_error;
+  static core::LazyModule module("libapfsim_pcl.so", APFSIM_PCL_MODULE_BUILD_PATH, "APFSIM_PCL_MODULE",
+                                 "apfsim_pcl_clusters_v1");
+  std::string e;
+  using Entry = PclClusters (*)();
+  const auto entry = reinterpret_cast<Entry>(module.entry(reinterpret_cast<const void*>(&pcl_module), &e));
+  const PclClusters f = entry ? entry() : nullptr;
+  if (!f && error) *error = "perception: the PCL back end: " + e;
   return f;
 }
 

@@ -4,7 +4,6 @@
 
 #include "core/module.hpp"
 
-#include <mutex>
 
 #ifndef APFSIM_GL_MODULE_BUILD_PATH
 #error "APFSIM_GL_MODULE_BUILD_PATH: the module's path in the build tree (src/render/CMakeLists.txt)"
@@ -14,19 +13,13 @@ namespace apfsim::render {
 namespace detail {
 
 const GlBackend* gl_backend(std::string* error) {
-  static std::once_flag once;
-  static const GlBackend* backend = nullptr;
-  static std::string load_error;
-  std::call_once(once, [] {
-    using Entry = const GlBackend* (*)();
-    std::string e;
-    auto entry = reinterpret_cast<Entry>(core::open_module_entry(
-        "libapfsim_gl.so", APFSIM_GL_MODULE_BUILD_PATH, "APFSIM_GL_MODULE",
-        reinterpret_cast<const void*>(&gl_backend), "apfsim_gl_backend_v1", &e));
-    backend = entry ? entry() : nullptr;
-    if (!backend) load_error = "render: " + e;
-  });
-  if (!backend && error) *error = load_error;
+  static core::LazyModule module("libapfsim_gl.so", APFSIM_GL_MODULE_BUILD_PATH, "APFSIM_GL_MODULE",
+                                 "apfsim_gl_backend_v1");
+  std::string e;
+  using Entry = const GlBackend* (*)();
+  const auto entry = reinterpret_cast<Entry>(module.entry(reinterpret_cast<const void*>(&gl_backend), &e));
+  const GlBackend* backend = entry ? entry() : nullptr;
+  if (!backend && error) *error = "render: " + e;
   return backend;
 }
 
