@@ -4,7 +4,6 @@
 
 #include "core/module.hpp"
 
-
 #ifndef APFSIM_GL_MODULE_BUILD_PATH
 #error "APFSIM_GL_MODULE_BUILD_PATH: the module's path in the build tree (src/render/CMakeLists.txt)"
 #endif

@@ -12,7 +12,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool all_finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
-// NaN-free check for bounds: +-inf allowed, NaN not.
 // Over the pairs (l_i, u_i): *nan if any is NaN, *crossed if any l_i > u_i.
 // One branch-free pass (it runs for every solve of every chain at 100 Hz).
 void check_pairs(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool* nan, bool* crossed) {

@@ -15,7 +15,7 @@ namespace apfsim::perception::internal {
 // pcl::EuclideanClusterExtraction<pcl::PointXYZ> with a pcl::search::KdTree;
 // clusters re-ordered by smallest index. min_points/max_points are >= 0.
 // Throws std::runtime_error if the module cannot be loaded (Sensing checks
-// pcl_module_available when a scenario asks for this back end).
+// perception::backend_available when a scenario asks for this back end).
 std::vector<std::vector<int>> pcl_euclidean_clusters(const std::vector<Eigen::Vector3f>& points,
                                                      float tolerance_m, unsigned min_points,
                                                      unsigned max_points);

@@ -7,14 +7,16 @@ namespace apfsim::sim {
 
 namespace {
 
-// The returns Lidar::scan keeps without noise: a hit at a range in (0, max].
+// A hit's (noisy) range is a return when it lies in (0, max].
+inline bool in_range(double r, double range_max) { return r > 0.0 && r <= range_max; }
+
+// The returns Lidar::scan keeps without noise.
 size_t count_returns(const RayHits& hits, double range_max) {
   const float* range = hits.range_m.data();
   const int* object = hits.object.data();
   size_t count = 0;
   for (size_t i = 0; i < hits.range_m.size(); ++i) {
-    const double r = range[i];
-    count += static_cast<size_t>((object[i] != kNoHit) & (r > 0.0) & (r <= range_max));
+    count += static_cast<size_t>(object[i] != kNoHit && in_range(range[i], range_max));
   }
   return count;
 }
@@ -65,7 +67,7 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
     if (object[i] == kNoHit) continue;
     double r = range[i];
     if (noisy) r += noise(*rng);
-    if (!(r > 0.0 && r <= range_max)) continue;
+    if (!in_range(r, range_max)) continue;
     const Vec3 p = p_W_m + r * (R_WS * dirs[i]);
     points[kept] = p.cast<float>();
     ring[kept] = static_cast<std::uint16_t>(ch);
