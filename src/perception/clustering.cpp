@@ -9,6 +9,10 @@
 #include <limits>
 #include <numeric>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace apfsim::perception {
 
 namespace {
@@ -35,77 +39,6 @@ inline bool finite3(const Eigen::Vector3f& p) {
           static_cast<int>(std::isfinite(p.z()))) != 0;
 }
 
-// LSD radix sort of (key, value) pairs on the low `bits` bits of key; stable.
-// The histograms of every digit come from one read of the keys. Points of a
-// scan come in runs of one cell, so the histograms and the first pass keep
-// the current bucket's count in a register while its digit repeats: an
-// increment in memory per key would wait on the one before it for every key
-// of a run.
-void radix_sort(std::vector<std::uint64_t>* keys, std::vector<int>* values, int bits) {
-  constexpr int kDigit = 11;
-  constexpr std::uint64_t kMask = (std::uint64_t{1} << kDigit) - 1;
-  const size_t n = keys->size();
-  if (n == 0 || bits <= 0) return;
-  const int passes = (bits + kDigit - 1) / kDigit;
-  std::vector<std::uint32_t> count(static_cast<size_t>(passes) << kDigit, 0);
-  for (int d = 0; d < passes; ++d) {
-    std::uint32_t* c = &count[static_cast<size_t>(d) << kDigit];
-    const int shift = d * kDigit;
-    std::uint64_t run_digit = ((*keys)[0] >> shift) & kMask;
-    std::uint32_t run = 0;
-    for (size_t i = 0; i < n; ++i) {
-      const std::uint64_t digit = ((*keys)[i] >> shift) & kMask;
-      if (digit != run_digit) {
-        c[run_digit] += run;
-        run_digit = digit;
-        run = 0;
-      }
-      ++run;
-    }
-    c[run_digit] += run;
-  }
-  std::vector<std::uint64_t> k2(n);
-  std::vector<int> v2(n);
-  for (int d = 0; d < passes; ++d) {
-    std::uint32_t* c = &count[static_cast<size_t>(d) << kDigit];
-    std::uint32_t sum = 0;
-    for (size_t b = 0; b <= kMask; ++b) {
-      const std::uint32_t t = c[b];
-      c[b] = sum;
-      sum += t;
-    }
-    const int shift = d * kDigit;
-    const std::uint64_t* k = keys->data();
-    const int* v = values->data();
-    if (d == 0) {
-      // Input order: runs of one cell.
-      std::uint64_t run_digit = (k[0] >> shift) & kMask;
-      std::uint32_t at = c[run_digit];
-      for (size_t i = 0; i < n; ++i) {
-        const std::uint64_t digit = (k[i] >> shift) & kMask;
-        if (digit != run_digit) {
-          c[run_digit] = at;
-          run_digit = digit;
-          at = c[digit];
-        }
-        k2[at] = k[i];
-        v2[at] = v[i];
-        ++at;
-      }
-    } else {
-      // Sorted by the lower digits, these digits change at almost every key:
-      // a branch on them would be mispredicted about as often.
-      for (size_t i = 0; i < n; ++i) {
-        const std::uint32_t at = c[(k[i] >> shift) & kMask]++;
-        k2[at] = k[i];
-        v2[at] = v[i];
-      }
-    }
-    keys->swap(k2);
-    values->swap(v2);
-  }
-}
-
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -123,114 +56,261 @@ struct UnionFind {
   }
 };
 
-// Groups point indices into clusters by component label, dropping components
-// outside [min_points, max_points]; clusters ordered by smallest index.
-template <typename LabelOf>
-std::vector<std::vector<int>> collect(size_t n, size_t labels, LabelOf label_of, size_t min_points,
-                                      size_t max_points) {
-  std::vector<size_t> size(labels, 0);
-  for (size_t i = 0; i < n; ++i) ++size[static_cast<size_t>(label_of(i))];
-  std::vector<int> cluster_of(labels, -1);
-  std::vector<std::vector<int>> out;
-  for (size_t i = 0; i < n; ++i) {
-    const size_t l = static_cast<size_t>(label_of(i));
-    if (size[l] < min_points || size[l] > max_points) continue;
-    if (cluster_of[l] < 0) {
-      cluster_of[l] = static_cast<int>(out.size());
-      out.emplace_back();
-      out.back().reserve(size[l]);
-    }
-    out[static_cast<size_t>(cluster_of[l])].push_back(static_cast<int>(i));
+// The connected components of the neighbour relation: a label per point
+// and the size of every label.
+struct Components {
+  std::vector<int> label;    // per point
+  std::vector<size_t> size;  // per label
+};
+
+// The cluster of every label, -1 for components outside [min_points,
+// max_points]; clusters numbered in order of their smallest point index.
+std::vector<int> cluster_of_label(const Components& c, size_t min_points, size_t max_points, size_t* clusters) {
+  std::vector<int> cluster_of(c.size.size(), -1);
+  std::vector<char> kept(c.size.size());
+  for (size_t l = 0; l < c.size.size(); ++l) kept[l] = c.size[l] >= min_points && c.size[l] <= max_points;
+  int next = 0;
+  for (int l : c.label) {
+    if (kept[static_cast<size_t>(l)] && cluster_of[static_cast<size_t>(l)] < 0) cluster_of[static_cast<size_t>(l)] = next++;
+  }
+  *clusters = static_cast<size_t>(next);
+  return cluster_of;
+}
+
+// Point indices of every cluster, increasing; clusters ordered by smallest index.
+std::vector<std::vector<int>> collect(const Components& c, size_t min_points, size_t max_points) {
+  size_t clusters = 0;
+  const std::vector<int> cluster_of = cluster_of_label(c, min_points, max_points, &clusters);
+  std::vector<std::vector<int>> out(clusters);
+  for (size_t l = 0; l < cluster_of.size(); ++l) {
+    if (cluster_of[l] >= 0) out[static_cast<size_t>(cluster_of[l])].reserve(c.size[l]);
+  }
+  for (size_t i = 0; i < c.label.size(); ++i) {
+    const int k = cluster_of[static_cast<size_t>(c.label[i])];
+    if (k >= 0) out[static_cast<size_t>(k)].push_back(static_cast<int>(i));
   }
   return out;
 }
 
-// Cell coordinates c = floor(p * inv_cell) (grid anchored at the world
-// origin), shifted by their minimum and by `pad`, packed into one key
-// x + X (y + Y z) (X, Y, Z include `pad` empty cells on both sides); then
-// (key, point index) radix-sorted. False if the grid needs more than 62 bits.
-bool cell_keys(const std::vector<Eigen::Vector3f>& points, double inv_cell, int pad, std::vector<std::uint64_t>* keys,
-               std::vector<int>* order, std::array<std::uint64_t, 3>* dims_out = nullptr) {
-  const size_t n = points.size();
-  // Cells per axis (|c| < 1e9 fits 32 bits), then their bounds.
-  std::array<std::vector<std::int32_t>, 3> cell;
-  for (auto& c : cell) c.resize(n);
-  std::array<std::int32_t, 3> lo32, hi32;
-  lo32.fill(std::numeric_limits<std::int32_t>::max());
-  hi32.fill(std::numeric_limits<std::int32_t>::min());
-  for (size_t i = 0; i < n; ++i) {
-    for (size_t k = 0; k < 3; ++k) {
-      const double x = static_cast<double>(points[i][static_cast<int>(k)]) * inv_cell;
-      // floor(x) in (-1e9, 1e9), or give up: bounded so that the rounding of
-      // p * inv_cell stays below 1e-7 cells.
-      if (!(x >= -999999999.0 && x < 1.0e9)) return false;
-      // floor by truncation, one down for negative non-integers (exact here;
-      // no branch: the sign of a scan's coordinates is anyone's guess).
-      const std::int32_t c = static_cast<std::int32_t>(x);
-      const std::int32_t f = c - static_cast<std::int32_t>(static_cast<double>(c) > x);
-      cell[k][i] = f;
-      lo32[k] = std::min(lo32[k], f);
-      hi32[k] = std::max(hi32[k], f);
+// floor(x) for x in (-1e9, 1e9): truncation, one down for negative
+// non-integers (exact here; no branch: the sign of a scan's coordinates is
+// anyone's guess).
+inline std::int32_t floor_i32(double x) {
+  const std::int32_t c = static_cast<std::int32_t>(x);
+  return c - static_cast<std::int32_t>(static_cast<double>(c) > x);
+}
+
+// The points as one array x y z x y z ... (nullptr if there are none).
+static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f is three packed floats");
+const float* flat(const std::vector<Eigen::Vector3f>& points) { return points.empty() ? nullptr : points[0].data(); }
+
+// out[j] = floor_i32(x[j] * inv) for j < m, every |x[j] * inv| < 1e9: with
+// SSE2, four at a time by the same operations (truncate to int32, back to
+// double, one down where that is above).
+void floors_of(const float* __restrict x, size_t m, double inv, std::int32_t* __restrict out) {
+  size_t j = 0;
+#if defined(__SSE2__)
+  const __m128d vinv = _mm_set1_pd(inv);
+  for (; j + 4 <= m; j += 4) {
+    const __m128 xf = _mm_loadu_ps(x + j);
+    const __m128d dl = _mm_mul_pd(_mm_cvtps_pd(xf), vinv);
+    const __m128d dh = _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(xf, xf)), vinv);
+    const __m128i tl = _mm_cvttpd_epi32(dl);
+    const __m128i th = _mm_cvttpd_epi32(dh);
+    const __m128d down_l = _mm_cmpgt_pd(_mm_cvtepi32_pd(tl), dl);  // all ones: -1 as int32
+    const __m128d down_h = _mm_cmpgt_pd(_mm_cvtepi32_pd(th), dh);
+    const __m128i t = _mm_unpacklo_epi64(tl, th);
+    const __m128i down =
+        _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(down_l), _mm_castpd_ps(down_h), _MM_SHUFFLE(2, 0, 2, 0)));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + j), _mm_add_epi32(t, down));
+  }
+#endif
+  for (; j < m; ++j) out[j] = floor_i32(static_cast<double>(x[j]) * inv);
+}
+
+// Cell ids by packed cell key, in order of first appearance: open
+// addressing with linear probing, at most half full.
+class CellIdMap {
+ public:
+  explicit CellIdMap(size_t points) {
+    size_t slots = 64;
+    while (slots < points / 4) slots <<= 1;
+    reset(slots);
+  }
+  // The id of the cell with this key; a new cell gets the next id.
+  std::uint32_t id(std::uint64_t key) {
+    size_t s = slot(key);
+    for (; keys_[s] != kEmpty; s = (s + 1) & mask_) {
+      if (keys_[s] == key) return ids_[s];
+    }
+    const auto id = static_cast<std::uint32_t>(key_of_id_.size());
+    keys_[s] = key;
+    ids_[s] = id;
+    key_of_id_.push_back(key);
+    if (2 * key_of_id_.size() > keys_.size()) grow();
+    return id;
+  }
+  const std::vector<std::uint64_t>& key_of_id() const { return key_of_id_; }
+
+ private:
+  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};  // keys fit 62 bits
+  size_t slot(std::uint64_t key) const { return static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+  void reset(size_t slots) {
+    keys_.assign(slots, kEmpty);
+    ids_.assign(slots, 0);
+    mask_ = slots - 1;
+    shift_ = 64;
+    for (size_t s = slots; s > 1; s >>= 1) --shift_;
+  }
+  void grow() {
+    reset(2 * keys_.size());
+    for (size_t id = 0; id < key_of_id_.size(); ++id) {
+      size_t s = slot(key_of_id_[id]);
+      while (keys_[s] != kEmpty) s = (s + 1) & mask_;
+      keys_[s] = key_of_id_[id];
+      ids_[s] = static_cast<std::uint32_t>(id);
     }
   }
-  std::array<std::int64_t, 3> lo{}, hi{};
-  for (size_t k = 0; k < 3; ++k) {
-    lo[k] = n == 0 ? 0 : lo32[k];
-    hi[k] = n == 0 ? 0 : hi32[k];
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::uint32_t> ids_;
+  std::vector<std::uint64_t> key_of_id_;
+  size_t mask_ = 0;
+  int shift_ = 64;
+};
+
+// The occupied cells of a grid: cell c holds the points [start[c],
+// start[c + 1]) of pts, in input order, and cells are in increasing key
+// order.
+struct CellGrid {
+  std::vector<std::uint64_t> cell_key;  // packed key of every cell, increasing
+  std::vector<int> start;               // cells + 1 entries
+  std::vector<float> pts;               // 3 per point, in cell order [m]
+  std::vector<int> point_index;         // input index of every point of pts
+  std::vector<int> cell_of_point;       // per input point
+  std::vector<float> box;               // 6 per cell: AABB lo xyz, hi xyz [m] (cell_boxes)
+  std::array<std::uint64_t, 3> dims{};  // cells per axis, padding included
+};
+
+// The bounds of the cells floor(p * inv_cell) in *lo, *hi; false if a
+// coordinate / cell is outside (-1e9, 1e9). p * inv_cell is monotone in p,
+// so the bounds' cells are the cells' bounds.
+bool cell_bounds(const std::vector<Eigen::Vector3f>& points, double inv_cell, std::array<std::int64_t, 3>* lo,
+                 std::array<std::int64_t, 3>* hi) {
+  // Over the flat x y z array, 12 lanes (4 points) at a time: lane l holds
+  // axis l % 3.
+  const float* x = flat(points);
+  const size_t m = 3 * points.size();
+  std::array<float, 12> lo_l, hi_l;
+  lo_l.fill(std::numeric_limits<float>::infinity());
+  hi_l.fill(-std::numeric_limits<float>::infinity());
+  size_t j = 0;
+  for (; j + 12 <= m; j += 12) {
+    for (size_t l = 0; l < 12; ++l) {
+      lo_l[l] = std::min(lo_l[l], x[j + l]);
+      hi_l[l] = std::max(hi_l[l], x[j + l]);
+    }
   }
-  std::array<std::uint64_t, 3> dims{};
+  for (size_t l = 0; j + l < m; ++l) {
+    lo_l[l] = std::min(lo_l[l], x[j + l]);
+    hi_l[l] = std::max(hi_l[l], x[j + l]);
+  }
+  for (size_t k = 0; k < 3; ++k) {
+    float lo_f = lo_l[k], hi_f = hi_l[k];
+    for (size_t l = k + 3; l < 12; l += 3) {
+      lo_f = std::min(lo_f, lo_l[l]);
+      hi_f = std::max(hi_f, hi_l[l]);
+    }
+    const double x_lo = static_cast<double>(lo_f) * inv_cell;
+    const double x_hi = static_cast<double>(hi_f) * inv_cell;
+    // Bounded so that the rounding of p * inv_cell stays below 1e-7 cells.
+    if (!(x_lo >= -999999999.0 && x_hi < 1.0e9)) return false;
+    (*lo)[k] = floor_i32(x_lo);
+    (*hi)[k] = floor_i32(x_hi);
+  }
+  return true;
+}
+
+// The grid of cells floor(p * inv_cell) (anchored at the world origin),
+// shifted by their minimum and by `pad`, keyed x + X (y + Y z) (X, Y, Z
+// include `pad` empty cells on both sides). Each point's cell comes from a
+// hash of its key (consecutive points of a scan often share one); the cells
+// are then sorted by key and the points counted into them in input order.
+// False if a coordinate / cell exceeds 1e9 or the grid needs more than 62
+// bits. Points must be finite.
+bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int pad, CellGrid* g) {
+  const size_t n = points.size();
+  std::array<std::int64_t, 3> lo{}, hi{};
+  if (n > 0 && !cell_bounds(points, inv_cell, &lo, &hi)) return false;
   double total = 1.0;
   for (size_t k = 0; k < 3; ++k) {
     const double span = static_cast<double>(hi[k] - lo[k]) + 1.0 + 2.0 * pad;
     if (!(span < 4.0e9)) return false;
-    dims[k] = static_cast<std::uint64_t>(span);
+    g->dims[k] = static_cast<std::uint64_t>(span);
     total *= span;
   }
   if (!(total < 4.0e18)) return false;
-  int bits = 1;
-  while (bits < 63 && static_cast<double>(std::uint64_t{1} << bits) < total) ++bits;
-  const std::uint64_t X = dims[0], XY = dims[0] * dims[1];
-  keys->resize(n);
-  order->resize(n);
+  const std::uint64_t X = g->dims[0], XY = g->dims[0] * g->dims[1];
+
+  // The cell id of every point. A small direct-mapped cache of keys sits in
+  // front of the map: the rings of one column fall in a few cells, which the
+  // next columns hit again.
+  CellIdMap map(n);
+  std::vector<std::uint32_t> id_of_point(n);
+  std::vector<int> count;  // points per cell id
+  constexpr size_t kCache = 64;
+  std::array<std::uint64_t, kCache> cache_key;
+  std::array<std::uint32_t, kCache> cache_id{};
+  cache_key.fill(~std::uint64_t{0});
+  std::vector<std::int32_t> f(3 * n);  // every point's cell, x y z
+  floors_of(flat(points), 3 * n, inv_cell, f.data());
   for (size_t i = 0; i < n; ++i) {
     std::array<std::uint64_t, 3> c{};
-    for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(cell[k][i] - lo[k] + pad);
-    (*keys)[i] = c[0] + X * c[1] + XY * c[2];
-    (*order)[i] = static_cast<int>(i);
-  }
-  radix_sort(keys, order, bits);
-  if (dims_out) *dims_out = dims;
-  return true;
-}
-
-// The occupied cells of the fast back end: cell c holds the sorted points
-// [start[c], start[c + 1]), copied into pts (x y z per point, float, m).
-struct CellGrid {
-  std::vector<std::uint64_t> cell_key;  // packed key of every cell, increasing
-  std::vector<int> start;               // cells + 1 entries
-  std::vector<float> pts;               // 3 per point, in sorted order [m]
-  std::vector<int> cell_of_point;       // per input point
-  std::vector<float> box;               // 6 per cell: AABB lo xyz, hi xyz [m]
-};
-
-// Splits the sorted (key, point) pairs into cells and copies the points in that order.
-void group_cells(const std::vector<Eigen::Vector3f>& points, const std::vector<std::uint64_t>& keys,
-                 const std::vector<int>& order, CellGrid* g) {
-  const size_t n = points.size();
-  g->pts.resize(3 * n);
-  g->cell_of_point.resize(n);
-  for (size_t k = 0; k < n; ++k) {
-    if (k == 0 || keys[k] != keys[k - 1]) {
-      g->cell_key.push_back(keys[k]);
-      g->start.push_back(static_cast<int>(k));
+    for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(f[3 * i + k] - lo[k] + pad);
+    const std::uint64_t key = c[0] + X * c[1] + XY * c[2];
+    const size_t s = static_cast<size_t>(key ^ (key >> 6) ^ (key >> 12)) & (kCache - 1);
+    if (cache_key[s] != key) {
+      cache_key[s] = key;
+      cache_id[s] = map.id(key);
+      if (cache_id[s] == count.size()) count.push_back(0);
     }
-    const auto& p = points[static_cast<size_t>(order[k])];
-    g->pts[3 * k] = p.x();
-    g->pts[3 * k + 1] = p.y();
-    g->pts[3 * k + 2] = p.z();
-    g->cell_of_point[static_cast<size_t>(order[k])] = static_cast<int>(g->cell_key.size() - 1);
+    id_of_point[i] = cache_id[s];
+    ++count[cache_id[s]];
   }
-  g->start.push_back(static_cast<int>(n));
+
+  // Cells in key order: rank_of_id.
+  const std::vector<std::uint64_t>& key_of_id = map.key_of_id();
+  const size_t cells = key_of_id.size();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_key(cells);  // (key, id)
+  for (size_t id = 0; id < cells; ++id) by_key[id] = {key_of_id[id], static_cast<std::uint32_t>(id)};
+  std::sort(by_key.begin(), by_key.end());  // keys are distinct
+  std::vector<std::uint32_t> rank_of_id(cells);
+  g->cell_key.resize(cells);
+  g->start.resize(cells + 1);
+  int at = 0;
+  for (size_t r = 0; r < cells; ++r) {
+    const std::uint32_t id = by_key[r].second;
+    rank_of_id[id] = static_cast<std::uint32_t>(r);
+    g->cell_key[r] = by_key[r].first;
+    g->start[r] = at;
+    at += count[id];
+  }
+  g->start[cells] = at;
+
+  // Every point to the next free place of its cell, in input order.
+  std::vector<int> next(g->start.begin(), g->start.end() - 1);
+  g->pts.resize(3 * n);
+  g->point_index.resize(n);
+  g->cell_of_point.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint32_t r = rank_of_id[id_of_point[i]];
+    const auto k = static_cast<size_t>(next[r]++);
+    g->pts[3 * k] = points[i].x();
+    g->pts[3 * k + 1] = points[i].y();
+    g->pts[3 * k + 2] = points[i].z();
+    g->point_index[k] = static_cast<int>(i);
+    g->cell_of_point[i] = static_cast<int>(r);
+  }
+  return true;
 }
 
 // Axis-aligned bounding box of the points of every cell [m].
@@ -339,53 +419,131 @@ void join_neighbour_cells(const CellGrid& g, const std::vector<std::uint64_t>& r
   }
 }
 
+// build_grid's cells (start and point_index only) by sorting the cells'
+// coordinates, for grids beyond 62 bits.
+void cells_by_coordinates(const std::vector<Eigen::Vector3f>& points, double inv_cell, CellGrid* g) {
+  const size_t n = points.size();
+  std::vector<std::array<double, 3>> cell(n);
+  for (size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k) cell[i][static_cast<size_t>(k)] = std::floor(static_cast<double>(points[i][k]) * inv_cell);
+  }
+  std::vector<int>& order = g->point_index;
+  order.resize(n);
+  std::iota(order.begin(), order.end(), 0);
+  auto cell_of = [&](size_t k) { return cell[static_cast<size_t>(order[k])]; };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell[static_cast<size_t>(a)] < cell[static_cast<size_t>(b)]; });
+  g->start.clear();
+  for (size_t k = 0; k < n; ++k) {
+    if (k == 0 || cell_of(k) != cell_of(k - 1)) g->start.push_back(static_cast<int>(k));
+  }
+  g->start.push_back(static_cast<int>(n));
+}
+
 // The fast back end. Cells have edge s = tol / sqrt(3) * (1 - 1e-4), so any
 // two points of one cell are closer than tol (always neighbours, with a wide
 // margin over float rounding) and a neighbour can be at most 2 cells away per
-// axis. Points are sorted by cell key (radix sort); cells are the nodes of a
+// axis. Points are grouped by cell (build_grid); cells are the nodes of a
 // union-find. Neighbouring cells in the half-space "after" a cell lie in 12
 // rows of 5 consecutive keys plus the next 2 keys of the cell's own row; each
 // row is found with a pointer that only moves forward while the cells are
-// visited in key order (no hashing, no binary search). A cell pair is joined
+// visited in key order (no lookup per neighbour). A cell pair is joined
 // without looking at points if the AABBs are surely within tol, skipped if
 // surely apart, otherwise on the first point pair passing PCL's exact test.
 // Returns false (caller falls back to PCL) if |p| / cell exceeds 1e9 or the
 // grid does not fit 62 bits.
-bool fast_clusters(const std::vector<Eigen::Vector3f>& points, float tol_f, size_t min_points, size_t max_points,
-                   std::vector<std::vector<int>>* out) {
+bool fast_components(const std::vector<Eigen::Vector3f>& points, float tol_f, Components* out) {
   const size_t n = points.size();
   const float r2 = static_cast<float>(static_cast<double>(tol_f) * static_cast<double>(tol_f));
   if (!(r2 > 0.0f)) {
     // PCL finds no neighbour at all (not even the query point itself).
-    *out = collect(n, n, [](size_t i) { return i; }, min_points, max_points);
+    out->label.resize(n);
+    std::iota(out->label.begin(), out->label.end(), 0);
+    out->size.assign(n, 1);
     return true;
   }
   const double r2d = static_cast<double>(r2);
   const double cell = static_cast<double>(tol_f) / std::sqrt(3.0) * (1.0 - 1e-4);
   const double inv = 1.0 / cell;
 
-  std::vector<std::uint64_t> keys;
-  std::vector<int> order;
-  std::array<std::uint64_t, 3> dims{};
-  if (!cell_keys(points, inv, 2, &keys, &order, &dims)) return false;
-  const std::uint64_t X = dims[0];
-  const std::uint64_t XY = dims[0] * dims[1];
-
   CellGrid grid;
-  group_cells(points, keys, order, &grid);
+  if (!build_grid(points, inv, 2, &grid)) return false;
   cell_boxes(&grid);
 
   UnionFind uf(grid.cell_key.size());
   const double far2 = r2d * (1.0 + 1e-5);
   const double near2 = r2d * (1.0 - 1e-5);
   const CellJoiner try_join{grid, uf, r2, far2, near2};
-  join_neighbour_cells(grid, neighbour_row_offsets(X, XY), try_join);
+  join_neighbour_cells(grid, neighbour_row_offsets(grid.dims[0], grid.dims[0] * grid.dims[1]), try_join);
 
+  // Labels are the roots (the smallest cell of each component).
   const size_t cells = grid.cell_key.size();
   std::vector<int> root(cells);
-  for (size_t c = 0; c < cells; ++c) root[c] = uf.find(static_cast<int>(c));
-  *out = collect(n, cells, [&](size_t i) { return root[static_cast<size_t>(grid.cell_of_point[i])]; }, min_points,
-                 max_points);
+  out->size.assign(cells, 0);
+  for (size_t c = 0; c < cells; ++c) {
+    root[c] = uf.find(static_cast<int>(c));
+    out->size[static_cast<size_t>(root[c])] += static_cast<size_t>(grid.start[c + 1] - grid.start[c]);
+  }
+  out->label.resize(n);
+  for (size_t i = 0; i < n; ++i) out->label[i] = root[static_cast<size_t>(grid.cell_of_point[i])];
+  return true;
+}
+
+// summarize's sums, kept per cluster while the points go by in index order.
+struct Summary {
+  Vec3 sum = Vec3::Zero();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 hi = Vec3::Constant(-std::numeric_limits<double>::infinity());
+  Vec3 nearest = Vec3::Zero();
+  double best = std::numeric_limits<double>::infinity();
+  int points = 0;
+  void add(const Eigen::Vector3f& p_f, const Vec3& sensor_W_m) {
+    const Vec3 p = p_f.cast<double>();
+    sum += p;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    const double d2 = (p - sensor_W_m).squaredNorm();
+    if (d2 < best) {
+      best = d2;
+      nearest = p;
+    }
+    ++points;
+  }
+  PerceivedObstacle obstacle() const {
+    PerceivedObstacle o;
+    o.points = points;
+    if (points == 0) return o;
+    o.min_W_m = lo;
+    o.max_W_m = hi;
+    o.nearest_W_m = nearest;
+    o.centroid_W_m = sum / static_cast<double>(points);
+    return o;
+  }
+};
+
+// summarize of every cluster of c, in one pass over the points.
+std::vector<PerceivedObstacle> summaries(const std::vector<Eigen::Vector3f>& points, const Components& c,
+                                         size_t min_points, size_t max_points, const Vec3& sensor_W_m) {
+  size_t clusters = 0;
+  const std::vector<int> cluster_of = cluster_of_label(c, min_points, max_points, &clusters);
+  std::vector<Summary> sums(clusters);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int k = cluster_of[static_cast<size_t>(c.label[i])];
+    if (k >= 0) sums[static_cast<size_t>(k)].add(points[i], sensor_W_m);
+  }
+  std::vector<PerceivedObstacle> out;
+  out.reserve(clusters);
+  for (const Summary& s : sums) out.push_back(s.obstacle());
+  return out;
+}
+
+// euclidean_clusters' checks: false if it gives no clusters; else the
+// tolerance and point bounds as the back ends take them.
+bool cluster_arguments(const std::vector<Eigen::Vector3f>& points, double tolerance_m, int min_points, int max_points,
+                       float* tol_f, unsigned* min_p, unsigned* max_p) {
+  *tol_f = static_cast<float>(tolerance_m);
+  if (!(*tol_f > 0.0f) || !std::isfinite(*tol_f) || points.empty() || max_points < 0) return false;
+  *min_p = static_cast<unsigned>(std::max(0, min_points));
+  *max_p = static_cast<unsigned>(max_points);
   return true;
 }
 
@@ -402,38 +560,17 @@ std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& poin
   }
   if (!(config.voxel_m > 0.0) || !std::isfinite(config.voxel_m) || kept.empty()) return kept;
 
-  // Voxel filter: cell = floor(p / voxel_m); centroid per cell; cells in order
-  // of their first point. Cells are grouped by a radix sort of packed keys
-  // (stable, so each cell's points stay in input order).
+  // Voxel filter: cell = floor(p / voxel_m); centroid per cell (its points
+  // summed in input order); cells in order of their first point.
   const double inv = 1.0 / config.voxel_m;
-  std::vector<std::uint64_t> keys;
-  std::vector<int> order;
-  if (!cell_keys(kept, inv, 0, &keys, &order)) {
-    // Extent / voxel ratio beyond 2^62 cells: fall back to sorting coordinates.
-    std::vector<std::array<double, 3>> cell(kept.size());
-    for (size_t i = 0; i < kept.size(); ++i) {
-      for (int k = 0; k < 3; ++k) cell[i][static_cast<size_t>(k)] = std::floor(static_cast<double>(kept[i][k]) * inv);
-    }
-    order.resize(kept.size());
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell[static_cast<size_t>(a)] < cell[static_cast<size_t>(b)]; });
-    keys.resize(kept.size());
-    std::uint64_t id = 0;
-    for (size_t k = 0; k < order.size(); ++k) {
-      if (k > 0 && cell[static_cast<size_t>(order[k])] != cell[static_cast<size_t>(order[k - 1])]) ++id;
-      keys[k] = id;
-    }
-  }
+  CellGrid grid;
+  if (!build_grid(kept, inv, 0, &grid)) cells_by_coordinates(kept, inv, &grid);
   std::vector<std::pair<int, Eigen::Vector3f>> voxels;  // (first index, centroid)
-  for (size_t i = 0; i < order.size();) {
-    size_t j = i;
+  for (size_t c = 0; c + 1 < grid.start.size(); ++c) {
+    const int first = grid.start[c], last = grid.start[c + 1];
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    while (j < order.size() && keys[j] == keys[i]) {
-      sum += kept[static_cast<size_t>(order[j])].cast<double>();
-      ++j;
-    }
-    voxels.emplace_back(order[i], (sum / static_cast<double>(j - i)).cast<float>());
-    i = j;
+    for (int k = first; k < last; ++k) sum += kept[static_cast<size_t>(grid.point_index[static_cast<size_t>(k)])].cast<double>();
+    voxels.emplace_back(grid.point_index[static_cast<size_t>(first)], (sum / static_cast<double>(last - first)).cast<float>());
   }
   std::sort(voxels.begin(), voxels.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Vector3f> out;
@@ -448,48 +585,41 @@ bool backend_available(ClusteringBackend backend, std::string* error) {
 
 std::vector<std::vector<int>> euclidean_clusters(const std::vector<Eigen::Vector3f>& points, double tolerance_m,
                                                  int min_points, int max_points, ClusteringBackend backend) {
-  const float tol_f = static_cast<float>(tolerance_m);
-  if (!(tol_f > 0.0f) || !std::isfinite(tol_f) || points.empty() || max_points < 0) return {};
-  const auto min_p = static_cast<unsigned>(std::max(0, min_points));
-  const auto max_p = static_cast<unsigned>(max_points);
+  float tol_f = 0.0f;
+  unsigned min_p = 0, max_p = 0;
+  if (!cluster_arguments(points, tolerance_m, min_points, max_points, &tol_f, &min_p, &max_p)) return {};
   for (const auto& p : points) {
     if (!finite3(p)) return {};  // precondition violated (preprocess removes these)
   }
-  if (backend == ClusteringBackend::kFast) {
-    std::vector<std::vector<int>> out;
-    if (fast_clusters(points, tol_f, min_p, max_p, &out)) return out;
-    // Grid too large for 62-bit keys (absurd extent / tolerance ratio).
+  Components components;
+  if (backend == ClusteringBackend::kFast && fast_components(points, tol_f, &components)) {
+    return collect(components, min_p, max_p);
   }
+  // PCL, or a grid too large for 62-bit keys (absurd extent / tolerance ratio).
   return internal::pcl_euclidean_clusters(points, tol_f, min_p, max_p);
 }
 
 PerceivedObstacle summarize(const std::vector<Eigen::Vector3f>& points, const std::vector<int>& indices,
                             const Vec3& sensor_W_m) {
-  PerceivedObstacle o;
-  o.points = static_cast<int>(indices.size());
-  if (indices.empty()) return o;
-  Vec3 sum = Vec3::Zero();
-  o.min_W_m = Vec3::Constant(std::numeric_limits<double>::infinity());
-  o.max_W_m = -o.min_W_m;
-  double best = std::numeric_limits<double>::infinity();
-  for (int i : indices) {
-    const Vec3 p = points[static_cast<size_t>(i)].cast<double>();
-    sum += p;
-    o.min_W_m = o.min_W_m.cwiseMin(p);
-    o.max_W_m = o.max_W_m.cwiseMax(p);
-    const double d2 = (p - sensor_W_m).squaredNorm();
-    if (d2 < best) {
-      best = d2;
-      o.nearest_W_m = p;
-    }
-  }
-  o.centroid_W_m = sum / static_cast<double>(indices.size());
-  return o;
+  Summary s;
+  for (int i : indices) s.add(points[static_cast<size_t>(i)], sensor_W_m);
+  return s.obstacle();
 }
 
 std::vector<PerceivedObstacle> cluster(const std::vector<Eigen::Vector3f>& points_W, const Vec3& sensor_W_m,
                                        const ClusteringConfig& config, ClusteringBackend backend) {
   const std::vector<Eigen::Vector3f> pts = preprocess(points_W, config);
+  float tol_f = 0.0f;
+  unsigned min_p = 0, max_p = 0;
+  Components components;
+  // preprocess keeps finite points only. The fast back end summarizes the
+  // clusters as it meets their points, in index order: summarize's sums,
+  // in its order.
+  if (backend == ClusteringBackend::kFast &&
+      cluster_arguments(pts, config.tolerance_m, config.min_points, config.max_points, &tol_f, &min_p, &max_p) &&
+      fast_components(pts, tol_f, &components)) {
+    return summaries(pts, components, min_p, max_p, sensor_W_m);
+  }
   const auto clusters = euclidean_clusters(pts, config.tolerance_m, config.min_points, config.max_points, backend);
   std::vector<PerceivedObstacle> out;
   out.reserve(clusters.size());
