@@ -53,7 +53,12 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   std::normal_distribution<double> noise(0.0, noisy ? config_.noise_std_m : 1.0);
   // Plain pointers: writes through out's vectors could otherwise alias
   // everything the loop reads, and every data() would be reloaded per ray.
-  const Vec3* dirs = pattern_.directions_S().data();
+  // The directions are rebuilt from the pattern's factors (exactly its
+  // directions_S()), which stay in cache where the directions would not.
+  const double* cos_el = pattern_.cos_elevation().data();
+  const double* sin_el = pattern_.sin_elevation().data();
+  const double* cos_az = pattern_.cos_azimuth().data();
+  const double* sin_az = pattern_.sin_azimuth().data();
   const float* range = hits_.range_m.data();
   const int* object = hits_.object.data();
   Eigen::Vector3f* points = out->points_W_m.data();
@@ -61,19 +66,22 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   float* range_out = out->range_m.data();
   int* object_out = out->object.data();
   const size_t channels = static_cast<size_t>(pattern_.channels());
+  const size_t columns = n / channels;  // the pattern's columns: a hit per ray
   size_t kept = 0;
-  // ch = i % channels, counted rather than divided.
-  for (size_t i = 0, ch = 0; i < n; ++i, ch = ch + 1 == channels ? 0 : ch + 1) {
-    if (object[i] == kNoHit) continue;
-    double r = range[i];
-    if (noisy) r += noise(*rng);
-    if (!in_range(r, range_max)) continue;
-    const Vec3 p = p_W_m + r * (R_WS * dirs[i]);
-    points[kept] = p.cast<float>();
-    ring[kept] = static_cast<std::uint16_t>(ch);
-    range_out[kept] = static_cast<float>(r);
-    object_out[kept] = object[i];
-    ++kept;
+  for (size_t col = 0, i = 0; col < columns; ++col) {
+    for (size_t ch = 0; ch < channels; ++ch, ++i) {
+      if (object[i] == kNoHit) continue;
+      double r = range[i];
+      if (noisy) r += noise(*rng);
+      if (!in_range(r, range_max)) continue;
+      const Vec3 d(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col], sin_el[ch]);
+      const Vec3 p = p_W_m + r * (R_WS * d);
+      points[kept] = p.cast<float>();
+      ring[kept] = static_cast<std::uint16_t>(ch);
+      range_out[kept] = static_cast<float>(r);
+      object_out[kept] = object[i];
+      ++kept;
+    }
   }
   out->points_W_m.resize(kept);
   out->ring.resize(kept);

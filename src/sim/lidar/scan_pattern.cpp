@@ -49,14 +49,20 @@ ScanPattern::ScanPattern(const LidarConfig& c) {
     }
   }
 
-  directions_S_.resize(static_cast<size_t>(rays()));
   const double deg = kPi / 180.0;
-  for (int col = 0; col < columns_; ++col) {
-    const double az = azimuth_deg_[static_cast<size_t>(col)] * deg;
-    for (int ch = 0; ch < channels_; ++ch) {
-      const double el = elevation_deg_[static_cast<size_t>(ch)] * deg;
-      directions_S_[static_cast<size_t>(col * channels_ + ch)] =
-          Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+  for (double el_deg : elevation_deg_) {
+    cos_el_.push_back(std::cos(el_deg * deg));
+    sin_el_.push_back(std::sin(el_deg * deg));
+  }
+  for (double az_deg : azimuth_deg_) {
+    cos_az_.push_back(std::cos(az_deg * deg));
+    sin_az_.push_back(std::sin(az_deg * deg));
+  }
+  directions_S_.resize(static_cast<size_t>(rays()));
+  for (size_t col = 0; col < static_cast<size_t>(columns_); ++col) {
+    for (size_t ch = 0; ch < static_cast<size_t>(channels_); ++ch) {
+      directions_S_[col * static_cast<size_t>(channels_) + ch] =
+          Vec3(cos_el_[ch] * cos_az_[col], cos_el_[ch] * sin_az_[col], sin_el_[ch]);
     }
   }
   directions_S_f_ = to_float(directions_S_);

@@ -56,12 +56,21 @@ class ScanPattern {
   // Unit directions in the sensor frame, indexed by ray.
   const std::vector<Vec3>& directions_S() const { return directions_S_; }
   const DirectionsF& directions_S_f() const { return directions_S_f_; }
+  // The factors of every direction: directions_S()[col * channels + ch] is
+  // exactly Vec3(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col],
+  // sin_el[ch]) (angles in rad), for a caller that rebuilds directions
+  // from 4 small tables rather than reading one of 24 bytes a ray.
+  const std::vector<double>& cos_elevation() const { return cos_el_; }
+  const std::vector<double>& sin_elevation() const { return sin_el_; }
+  const std::vector<double>& cos_azimuth() const { return cos_az_; }
+  const std::vector<double>& sin_azimuth() const { return sin_az_; }
 
  private:
   int channels_ = 0;
   int columns_ = 0;
   std::vector<double> elevation_deg_;
   std::vector<double> azimuth_deg_;
+  std::vector<double> cos_el_, sin_el_, cos_az_, sin_az_;
   std::vector<Vec3> directions_S_;
   DirectionsF directions_S_f_;
 };
