@@ -48,6 +48,8 @@ class Lidar {
   ScanPattern pattern_;
   std::shared_ptr<RayCaster> caster_;
   RayHits hits_;  // scratch
+  std::vector<std::uint32_t> returns_;  // scratch: the rays with a return
+  std::vector<double> noisy_range_;     // scratch: their noisy ranges [m]
 };
 
 }  // namespace apfsim::sim
