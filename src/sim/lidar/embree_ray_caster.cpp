@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -267,14 +268,17 @@ EmbreeRayCaster::~EmbreeRayCaster() = default;
 
 namespace {
 
-// One scan's rays: origin (float, as Embree takes it), the rays prepared by
-// embree_rays::prepare, and where the hits go.
+// One scan's rays: origin (float, as Embree takes it), the rays (prepared
+// by embree_rays::prepare, or by prepare_ray packet by packet) and where
+// the hits go.
 struct CastJob {
   size_t n = 0;                           // rays
   float ox = 0.0f, oy = 0.0f, oz = 0.0f;  // origin, world, m
   float tfar = 0.0f;                      // range_max, m
   size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
-  const RaySoA* rays = nullptr;           // directions and tfar per ray
+  const RaySoA* rays = nullptr;           // kSingle, kStream: directions and tfar per ray
+  const DirectionsF* dirs_S = nullptr;    // kPacket16: sensor-frame directions
+  embree_rays::RayFrame frame{};          // kPacket16: what prepare_ray needs
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
 };
@@ -316,40 +320,66 @@ void init_packet(const CastJob& job, RTCRayHit16* p) {
   }
 }
 
-// Lane k holds ray ray_of(k) (k < cnt); the other lanes are off. The fields
-// init_packet set are left as they are (a cast only writes tfar and hit).
+// A packet's results before they go out: lane k's range and object, the
+// ground or a miss until an obstacle hit overwrites them.
+struct LaneHits {
+  float range[16];
+  int object[16];
+  void record(const EmbreeLayer& layer, const RTCRayHit16& p, size_t cnt) {
+    for (size_t k = 0; k < cnt; ++k) {
+      if (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
+      range[k] = p.ray.tfar[k];
+      object[k] = layer.object(p.hit.geomID[k], p.hit.primID[k]);
+    }
+  }
+};
+
+// Lane k holds ray ray_of(k) (k < cnt), prepared here as prepare would;
+// the other lanes are off. The fields init_packet set are left as they are
+// (a cast only writes tfar and hit).
 template <class RayOf>
-void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRayHit16* p) {
-  const RaySoA& rays = *job.rays;
+void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRayHit16* p, LaneHits* lanes) {
+  const DirectionsF& d = *job.dirs_S;
+  const float inf = std::numeric_limits<float>::infinity();
   for (size_t k = 0; k < 16; ++k) {
     const bool on = k < cnt;
     const size_t i = on ? ray_of(k) : 0;
+    const embree_rays::PreparedRay r = embree_rays::prepare_ray(job.frame, d.x[i], d.y[i], d.z[i]);
     valid[k] = on ? -1 : 0;
-    p->ray.dir_x[k] = on ? rays.dx[i] : 1.0f;
-    p->ray.dir_y[k] = on ? rays.dy[i] : 0.0f;
-    p->ray.dir_z[k] = on ? rays.dz[i] : 0.0f;
-    p->ray.tfar[k] = on ? rays.tfar[i] : job.tfar;
+    p->ray.dir_x[k] = on ? r.dx : 1.0f;
+    p->ray.dir_y[k] = on ? r.dy : 0.0f;
+    p->ray.dir_z[k] = on ? r.dz : 0.0f;
+    p->ray.tfar[k] = on ? r.tfar : job.tfar;
     p->ray.id[k] = static_cast<unsigned>(i);
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    lanes->range[k] = r.ground ? r.tfar : inf;
+    lanes->object[k] = r.ground ? kHitGround : kNoHit;
   }
 }
 
 // One packet, lane k (k < cnt) the ray ray_of(k), cast against the static
-// layer and then, with tfar cut to its hits, against the moving one.
+// layer and then, with tfar cut to its hits, against the moving one; each
+// ray's range and object written once.
 template <class RayOf>
 void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
                 RTCRayHit16* p, int* valid) {
-  fill_packet(*job, cnt, ray_of, valid, p);
+  LaneHits lanes;
+  fill_packet(*job, cnt, ray_of, valid, p, &lanes);
   rtcIntersect16(valid, fixed.scene, &job->ctx, p);
-  for (size_t k = 0; k < cnt; ++k) record(fixed, job->out, ray_of(k), p->hit.geomID[k], p->hit.primID[k], p->ray.tfar[k]);
-  if (moving == nullptr) return;
-  for (size_t k = 0; k < 16; ++k) {
-    p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+  lanes.record(fixed, *p, cnt);
+  if (moving != nullptr) {
+    for (size_t k = 0; k < 16; ++k) {
+      p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+      p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, moving->scene, &job->ctx, p);
+    lanes.record(*moving, *p, cnt);
   }
-  rtcIntersect16(valid, moving->scene, &job->ctx, p);
-  for (size_t k = 0; k < cnt; ++k) record(*moving, job->out, ray_of(k), p->hit.geomID[k], p->hit.primID[k], p->ray.tfar[k]);
+  for (size_t k = 0; k < cnt; ++k) {
+    job->out->range_m[ray_of(k)] = lanes.range[k];
+    job->out->object[ray_of(k)] = lanes.object[k];
+  }
 }
 
 void clear_hit(RTCHit* h) {
@@ -454,8 +484,18 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
   job.tfar = static_cast<float>(range_max_m);
   job.rays_per_column = static_cast<size_t>(rays_per_column_);
   job.out = out;
-  embree_rays::prepare(dirs_S, R_WS.cast<float>(), job.ox, job.oy, job.oz, job.tfar, impl_->ground, &impl_->rays, out);
-  job.rays = &impl_->rays;
+  const Eigen::Matrix3f R_f = R_WS.cast<float>();
+  if (mode_ == Mode::kPacket16) {
+    // Each packet prepares its own rays (prepare_ray): no pass over every
+    // ray before the cast, and each ray's hit written once.
+    job.dirs_S = &dirs_S;
+    job.frame = embree_rays::ray_frame(R_f, job.ox, job.oy, job.oz, job.tfar, impl_->ground);
+    out->range_m.resize(job.n);
+    out->object.resize(job.n);
+  } else {
+    embree_rays::prepare(dirs_S, R_f, job.ox, job.oy, job.oz, job.tfar, impl_->ground, &impl_->rays, out);
+    job.rays = &impl_->rays;
+  }
   rtcInitIntersectContext(&job.ctx);
   job.ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   switch (mode_) {

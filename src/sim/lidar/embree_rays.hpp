@@ -1,4 +1,5 @@
-// A scan's rays made ready for Embree, all in one pass before any is cast:
+// A scan's rays made ready for Embree, all in one pass before any is cast
+// (prepare) or packet by packet (prepare_ray, the same arithmetic):
 // world directions in float, and each ray's tfar, which is the range limit
 // or where the ray meets the ground. The ground is not in Embree's BVH (as a
 // 2 km quad it was the root of every ray's traversal): a ray meets the plane
@@ -25,6 +26,35 @@ struct GroundPlane {
 struct RaySoA {
   std::vector<float> dx, dy, dz, tfar;
 };
+
+// What prepare needs of a scan: the sensor's rotation and origin in float,
+// the range limit [m] and the ground.
+struct RayFrame {
+  float r00, r01, r02, r10, r11, r12, r20, r21, r22;  // R_WS
+  float ox, oy, oz;                                   // origin [m]
+  float t_max;                                        // range limit [m]
+  GroundPlane ground;
+};
+RayFrame ray_frame(const Eigen::Matrix3f& R_WS, float ox, float oy, float oz, float t_max, const GroundPlane& ground);
+
+// One ray as prepare makes it: the world direction, tfar, and whether the
+// ray meets the ground at tfar.
+struct PreparedRay {
+  float dx, dy, dz, tfar;
+  bool ground;
+};
+inline PreparedRay prepare_ray(const RayFrame& f, float x, float y, float z) {
+  const float wx = f.r00 * x + (f.r01 * y + f.r02 * z);
+  const float wy = f.r10 * x + (f.r11 * y + f.r12 * z);
+  const float wz = f.r20 * x + (f.r21 * y + f.r22 * z);
+  const GroundPlane& g = f.ground;
+  const float t = (g.z - f.oz) / wz;
+  const float hx = f.ox + t * wx;
+  const float hy = f.oy + t * wy;
+  const bool ground = g.on & (wz != 0.0f) & (t >= 0.0f) & (t <= f.t_max) & (hx >= g.x_lo) & (hx <= g.x_hi) &
+                      (hy >= g.y_lo) & (hy <= g.y_hi);
+  return {wx, wy, wz, ground ? t : f.t_max, ground};
+}
 
 // Every ray's world direction R_WS * d_S and tfar into *rays, and *out
 // (resized) to the ground hit or a miss: an obstacle hit nearer than tfar
