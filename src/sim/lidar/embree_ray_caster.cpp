@@ -306,8 +306,9 @@ void fill_ray(const CastJob& job, size_t i, RTCRay* r) {
   r->flags = 0;
 }
 
-// The lanes' fields Embree never writes (origin, tnear, time, mask, flags),
-// set once for all the packets of a cast.
+// The lanes' fields Embree never writes (origin, tnear, time, mask, flags,
+// and id, which nothing reads: the lane's number), set once for all the
+// packets of a cast.
 void init_packet(const CastJob& job, RTCRayHit16* p) {
   for (size_t k = 0; k < 16; ++k) {
     p->ray.org_x[k] = job.ox;
@@ -317,6 +318,7 @@ void init_packet(const CastJob& job, RTCRayHit16* p) {
     p->ray.time[k] = 0.0f;
     p->ray.mask[k] = 0xFFFFFFFFu;
     p->ray.flags[k] = 0;
+    p->ray.id[k] = static_cast<unsigned>(k);
   }
 }
 
@@ -336,13 +338,13 @@ struct LaneHits {
 
 // Lane k holds ray ray_of(k) (k < cnt), prepared here as prepare would;
 // the other lanes are off. The fields init_packet set are left as they are
-// (a cast only writes tfar and hit).
-template <class RayOf>
+// (a cast only writes tfar and hit). kFull: cnt is 16 (no lane is off).
+template <bool kFull, class RayOf>
 void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRayHit16* p, LaneHits* lanes) {
   const DirectionsF& d = *job.dirs_S;
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t k = 0; k < 16; ++k) {
-    const bool on = k < cnt;
+    const bool on = kFull || k < cnt;
     const size_t i = on ? ray_of(k) : 0;
     const embree_rays::PreparedRay r = embree_rays::prepare_ray(job.frame, d.x[i], d.y[i], d.z[i]);
     valid[k] = on ? -1 : 0;
@@ -350,7 +352,6 @@ void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRa
     p->ray.dir_y[k] = on ? r.dy : 0.0f;
     p->ray.dir_z[k] = on ? r.dz : 0.0f;
     p->ray.tfar[k] = on ? r.tfar : job.tfar;
-    p->ray.id[k] = static_cast<unsigned>(i);
     p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     lanes->range[k] = r.ground ? r.tfar : inf;
@@ -361,11 +362,11 @@ void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRa
 // One packet, lane k (k < cnt) the ray ray_of(k), cast against the static
 // layer and then, with tfar cut to its hits, against the moving one; each
 // ray's range and object written once.
-template <class RayOf>
+template <bool kFull = false, class RayOf>
 void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
                 RTCRayHit16* p, int* valid) {
   LaneHits lanes;
-  fill_packet(*job, cnt, ray_of, valid, p, &lanes);
+  fill_packet<kFull>(*job, cnt, ray_of, valid, p, &lanes);
   rtcIntersect16(valid, fixed.scene, &job->ctx, p);
   lanes.record(fixed, *p, cnt);
   if (moving != nullptr) {
@@ -443,7 +444,7 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
     for (; c0 + 16 <= columns; c0 += 16) {
       for (size_t ch = 0; ch < per_column; ++ch) {
         const size_t first = c0 * per_column + ch;
-        cast_lanes(fixed, with_moving, job, 16, [=](size_t k) { return first + k * per_column; }, &p, valid);
+        cast_lanes<true>(fixed, with_moving, job, 16, [=](size_t k) { return first + k * per_column; }, &p, valid);
       }
     }
     for (; c0 < columns; c0 += 16) {
