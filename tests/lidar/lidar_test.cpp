@@ -275,6 +275,44 @@ TEST(Lidar, ScanKeepsExactlyTheReturnsInRangeInRayOrder) {
   EXPECT_GT(misses, 5000);
 }
 
+// The scan's returns against the slow obvious loop over the caster's hits
+// (see above), for a pattern of 7 channels over a partial FOV: the column
+// and channel Lidar::scan derives from a ray's index, for a channel count
+// that is not a power of two.
+TEST(Lidar, ScanOfSevenChannelsKeepsEveryReturnWithItsRing) {
+  WorldGeometry g;
+  g.ground = true;
+  g.obstacles.push_back(box(Vec3(1.0, 30.0, 6.0), pose(Vec3(10.5, 0, 3.0))));
+  LidarConfig c;
+  c.range_max_m = 30.0;
+  c.channels = 7;
+  c.fov_v_deg = 24.0;
+  c.fov_h_deg = 200.0;
+  c.azimuth_step_deg = 0.3;
+  auto caster = std::make_shared<EmbreeRayCaster>(g);
+  Lidar lidar(c, caster);
+  const Vec3 o(0.5, -1.0, 2.0);
+  const Mat3 R = pose(o, 0.05, 0.1, -0.2).linear();
+  const LidarScan scan = lidar.scan(o, R);
+  RayHits hits;
+  caster->cast_scan(o, R, lidar.pattern(), c.range_max_m, &hits);
+  const auto& dirs = lidar.pattern().directions_S();
+  size_t k = 0;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const double r = hits.range_m[i];
+    if (hits.object[i] == kNoHit || !(r > 0.0 && r <= c.range_max_m)) continue;
+    ASSERT_LT(k, scan.points_W_m.size());
+    const Eigen::Vector3f want = (o + r * (R * dirs[i])).cast<float>();
+    ASSERT_EQ(std::memcmp(want.data(), scan.points_W_m[k].data(), 3 * sizeof(float)), 0) << "ray " << i;
+    ASSERT_EQ(scan.ring[k], static_cast<std::uint16_t>(i % 7)) << "ray " << i;
+    EXPECT_EQ(scan.range_m[k], hits.range_m[i]);
+    EXPECT_EQ(scan.object[k], hits.object[i]);
+    ++k;
+  }
+  EXPECT_EQ(k, scan.points_W_m.size());
+  EXPECT_GT(k, 1000u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, LidarTest, ::testing::Values(Backend::kBullet, Backend::kEmbree),
                          [](const ::testing::TestParamInfo<Backend>& i) {
                            return std::string(i.param == Backend::kBullet ? "Bullet" : "Embree");

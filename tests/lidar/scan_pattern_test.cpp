@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstring>
+
 #include <set>
 #include <stdexcept>
 
@@ -77,6 +80,37 @@ TEST(ScanPattern, InvalidConfigsAreRejected) {
   rejects([](LidarConfig& c) { c.range_max_m = 0.0; });
   rejects([](LidarConfig& c) { c.noise_std_m = -0.1; });
   EXPECT_TRUE(validate(LidarConfig{}).ok());
+}
+
+// Lidar::scan rebuilds each direction from the four factor tables: they
+// must give directions_S() bit for bit, and be the cos/sin of the angles.
+TEST(ScanPattern, FactorTablesRebuildEveryDirectionBitForBit) {
+  LidarConfig partial;
+  partial.channels = 7;
+  partial.fov_v_deg = 21.0;
+  partial.fov_h_deg = 95.0;
+  partial.azimuth_step_deg = 0.35;
+  for (const LidarConfig& c : {LidarConfig{}, partial}) {
+    const ScanPattern p(c);
+    ASSERT_EQ(p.cos_elevation().size(), static_cast<size_t>(p.channels()));
+    ASSERT_EQ(p.cos_azimuth().size(), static_cast<size_t>(p.columns()));
+    for (int ch = 0; ch < p.channels(); ++ch) {
+      EXPECT_NEAR(p.cos_elevation()[static_cast<size_t>(ch)], std::cos(p.elevation_deg(ch) * kPi / 180.0), 1e-15);
+      EXPECT_NEAR(p.sin_elevation()[static_cast<size_t>(ch)], std::sin(p.elevation_deg(ch) * kPi / 180.0), 1e-15);
+    }
+    for (int col = 0; col < p.columns(); ++col) {
+      const size_t c_i = static_cast<size_t>(col);
+      EXPECT_NEAR(p.cos_azimuth()[c_i], std::cos(p.azimuth_deg(col) * kPi / 180.0), 1e-15);
+      EXPECT_NEAR(p.sin_azimuth()[c_i], std::sin(p.azimuth_deg(col) * kPi / 180.0), 1e-15);
+      for (int ch = 0; ch < p.channels(); ++ch) {
+        const size_t e = static_cast<size_t>(ch);
+        const Vec3 d(p.cos_elevation()[e] * p.cos_azimuth()[c_i], p.cos_elevation()[e] * p.sin_azimuth()[c_i],
+                     p.sin_elevation()[e]);
+        const Vec3& want = p.directions_S()[static_cast<size_t>(col * p.channels() + ch)];
+        ASSERT_EQ(std::memcmp(d.data(), want.data(), sizeof(Vec3)), 0) << "column " << col << " channel " << ch;
+      }
+    }
+  }
 }
 
 }  // namespace
