@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numeric>
 
 #if defined(__SSE2__)
@@ -178,15 +179,39 @@ class CellIdMap {
   int shift_ = 64;
 };
 
+// n elements of T left uninitialized, for arrays whose every element is
+// written before it is read: a vector's resize would zero-fill them first
+// (about 300 KB a scan). resize() keeps no contents.
+template <class T>
+class Scratch {
+ public:
+  void resize(size_t n) {
+    if (n > capacity_) {
+      data_.reset(new T[n]);  // default-initialized: no fill for arithmetic T
+      capacity_ = n;
+    }
+    size_ = n;
+  }
+  size_t size() const { return size_; }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
+  T& operator[](size_t i) { return data_[i]; }
+  const T& operator[](size_t i) const { return data_[i]; }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  size_t size_ = 0, capacity_ = 0;
+};
+
 // The occupied cells of a grid: cell c holds the points [start[c],
 // start[c + 1]) of pts, in input order, and cells are in increasing key
 // order.
 struct CellGrid {
   std::vector<std::uint64_t> cell_key;  // packed key of every cell, increasing
   std::vector<int> start;               // cells + 1 entries
-  std::vector<float> pts;               // 3 per point, in cell order [m]
-  std::vector<int> point_index;         // input index of every point of pts
-  std::vector<int> cell_of_point;       // per input point
+  Scratch<float> pts;                   // 3 per point, in cell order [m]
+  Scratch<int> point_index;             // input index of every point of pts
+  Scratch<int> cell_of_point;           // per input point
   std::vector<float> box;               // 6 per cell: AABB lo xyz, hi xyz [m] (cell_boxes)
   std::array<std::uint64_t, 3> dims{};  // cells per axis, padding included
 };
@@ -255,13 +280,15 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
   // front of the map: the rings of one column fall in a few cells, which the
   // next columns hit again.
   CellIdMap map(n);
-  std::vector<std::uint32_t> id_of_point(n);
+  Scratch<std::uint32_t> id_of_point;
+  id_of_point.resize(n);
   std::vector<int> count;  // points per cell id
   constexpr size_t kCache = 64;
   std::array<std::uint64_t, kCache> cache_key;
   std::array<std::uint32_t, kCache> cache_id{};
   cache_key.fill(~std::uint64_t{0});
-  std::vector<std::int32_t> f(3 * n);  // every point's cell, x y z
+  Scratch<std::int32_t> f;  // every point's cell, x y z
+  f.resize(3 * n);
   floors_of(flat(points), 3 * n, inv_cell, f.data());
   for (size_t i = 0; i < n; ++i) {
     std::array<std::uint64_t, 3> c{};
@@ -317,7 +344,7 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
 void cell_boxes(CellGrid* g) {
   const size_t cells = g->cell_key.size();
   const std::vector<int>& start = g->start;
-  const std::vector<float>& pts = g->pts;
+  const Scratch<float>& pts = g->pts;
   g->box.resize(6 * cells);  // lo xyz, hi xyz
   for (size_t c = 0; c < cells; ++c) {
     float* b = &g->box[6 * c];
@@ -427,13 +454,14 @@ void cells_by_coordinates(const std::vector<Eigen::Vector3f>& points, double inv
   for (size_t i = 0; i < n; ++i) {
     for (int k = 0; k < 3; ++k) cell[i][static_cast<size_t>(k)] = std::floor(static_cast<double>(points[i][k]) * inv_cell);
   }
-  std::vector<int>& order = g->point_index;
-  order.resize(n);
+  std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   auto cell_of = [&](size_t k) { return cell[static_cast<size_t>(order[k])]; };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell[static_cast<size_t>(a)] < cell[static_cast<size_t>(b)]; });
+  g->point_index.resize(n);
   g->start.clear();
   for (size_t k = 0; k < n; ++k) {
+    g->point_index[k] = order[k];
     if (k == 0 || cell_of(k) != cell_of(k - 1)) g->start.push_back(static_cast<int>(k));
   }
   g->start.push_back(static_cast<int>(n));
