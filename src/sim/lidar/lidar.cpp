@@ -3,12 +3,77 @@
 #include <cmath>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace apfsim::sim {
 
 namespace {
 
 // A hit's (noisy) range is a return when it lies in (0, max].
 inline bool in_range(double r, double range_max) { return r > 0.0 && r <= range_max; }
+
+// Pass 2's per-return work: point, ring, range and object of return k.
+struct ReturnWriter {
+  const double *cos_el, *sin_el, *cos_az, *sin_az;  // the pattern's factors
+  const std::uint32_t* ray;                         // per return
+  const double* noisy_range;                        // per return, or null
+  const float* range;                               // per ray
+  const int* object;                                // per ray
+  size_t channels;
+  double per_channel;  // 1 / channels
+  Eigen::Vector3f* points;
+  std::uint16_t* ring;
+  float* range_out;
+  int* object_out;
+
+  // The ray's column is floor((ray + 0.5) / channels), exact for fewer
+  // than 2^51 rays (the quotient is at least 0.5 / channels from an
+  // integer); the rest of return k but its point; its range [m].
+  double head(size_t k, size_t* col, size_t* ch) const {
+    const std::uint32_t i = ray[k];
+    *col = static_cast<size_t>((static_cast<double>(i) + 0.5) * per_channel);
+    *ch = i - *col * channels;
+    const double r = noisy_range ? noisy_range[k] : static_cast<double>(range[i]);
+    ring[k] = static_cast<std::uint16_t>(*ch);
+    range_out[k] = static_cast<float>(r);
+    object_out[k] = object[i];
+    return r;
+  }
+  void one(size_t k, const Vec3& o_W, const Mat3& R) const {
+    size_t col = 0, ch = 0;
+    const double r = head(k, &col, &ch);
+    const Vec3 d(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col], sin_el[ch]);
+    const Vec3 p = o_W + r * (R * d);
+    points[k] = p.cast<float>();
+  }
+#if defined(__SSE2__)
+  // Returns k and k + 1 at once, by the operations Eigen makes of
+  // o + r * (R * d) for each: r folded into R, then rows x and y summed
+  // (a + b) + c and row z a + (b + c) (Lidar.ScanKeepsExactly... compares
+  // the two bit for bit).
+  void two(size_t k, const Vec3& o_W, const Mat3& R) const {
+    size_t col0 = 0, ch0 = 0, col1 = 0, ch1 = 0;
+    const double r0 = head(k, &col0, &ch0);
+    const double r1 = head(k + 1, &col1, &ch1);
+    const __m128d r = _mm_set_pd(r1, r0);
+    const __m128d ce = _mm_set_pd(cos_el[ch1], cos_el[ch0]);
+    const __m128d d[3] = {_mm_mul_pd(ce, _mm_set_pd(cos_az[col1], cos_az[col0])),
+                          _mm_mul_pd(ce, _mm_set_pd(sin_az[col1], sin_az[col0])), _mm_set_pd(sin_el[ch1], sin_el[ch0])};
+    alignas(16) float xyz[3][4];
+    for (int row = 0; row < 3; ++row) {
+      __m128d term[3];
+      for (int j = 0; j < 3; ++j) term[j] = _mm_mul_pd(_mm_mul_pd(r, _mm_set1_pd(R(row, j))), d[j]);
+      const __m128d sum = row < 2 ? _mm_add_pd(_mm_add_pd(term[0], term[1]), term[2])
+                                  : _mm_add_pd(term[0], _mm_add_pd(term[1], term[2]));
+      _mm_store_ps(xyz[row], _mm_cvtpd_ps(_mm_add_pd(_mm_set1_pd(o_W(row)), sum)));
+    }
+    points[k] = Eigen::Vector3f(xyz[0][0], xyz[1][0], xyz[2][0]);
+    points[k + 1] = Eigen::Vector3f(xyz[0][1], xyz[1][1], xyz[2][1]);
+  }
+#endif
+};
 
 }  // namespace
 
@@ -57,39 +122,26 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
 
   // Pass 2: the points. A ray's direction is rebuilt from the pattern's
   // factors (exactly its directions_S()), which stay in cache where the
-  // directions (24 bytes a ray) would not. Its column is
-  // floor((ray + 0.5) / channels), exact for fewer than 2^51 rays (the
-  // quotient is at least 0.5 / channels from an integer). Plain pointers:
-  // writes through out's vectors could otherwise alias everything the loop
-  // reads.
+  // directions (24 bytes a ray) would not. Plain pointers: writes through
+  // out's vectors could otherwise alias everything the loop reads.
   out->points_W_m.resize(kept);
   out->ring.resize(kept);
   out->range_m.resize(kept);
   out->object.resize(kept);
-  const double* cos_el = pattern_.cos_elevation().data();
-  const double* sin_el = pattern_.sin_elevation().data();
-  const double* cos_az = pattern_.cos_azimuth().data();
-  const double* sin_az = pattern_.sin_azimuth().data();
-  const double* noisy_range = noisy_range_.data();
-  Eigen::Vector3f* points = out->points_W_m.data();
-  std::uint16_t* ring = out->ring.data();
-  float* range_out = out->range_m.data();
-  int* object_out = out->object.data();
+  const ReturnWriter w{pattern_.cos_elevation().data(), pattern_.sin_elevation().data(),
+                       pattern_.cos_azimuth().data(),   pattern_.sin_azimuth().data(),
+                       ret,                             noisy ? noisy_range_.data() : nullptr,
+                       range,                           object,
+                       channels,                        1.0 / static_cast<double>(channels),
+                       out->points_W_m.data(),          out->ring.data(),
+                       out->range_m.data(),             out->object.data()};
   const Vec3 o_W = p_W_m;
   const Mat3 R = R_WS;
-  const double per_channel = 1.0 / static_cast<double>(channels);
-  for (size_t k = 0; k < kept; ++k) {
-    const std::uint32_t i = ret[k];
-    const auto col = static_cast<size_t>((static_cast<double>(i) + 0.5) * per_channel);
-    const size_t ch = i - col * channels;
-    const double r = noisy ? noisy_range[k] : static_cast<double>(range[i]);
-    const Vec3 d(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col], sin_el[ch]);
-    const Vec3 p = o_W + r * (R * d);
-    points[k] = p.cast<float>();
-    ring[k] = static_cast<std::uint16_t>(ch);
-    range_out[k] = static_cast<float>(r);
-    object_out[k] = object[i];
-  }
+  size_t k = 0;
+#if defined(__SSE2__)
+  for (; k + 2 <= kept; k += 2) w.two(k, o_W, R);
+#endif
+  for (; k < kept; ++k) w.one(k, o_W, R);
   out->hits = static_cast<int>(kept);
 }
 
