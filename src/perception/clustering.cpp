@@ -637,18 +637,20 @@ PerceivedObstacle summarize(const std::vector<Eigen::Vector3f>& points, const st
 std::vector<PerceivedObstacle> cluster(const std::vector<Eigen::Vector3f>& points_W, const Vec3& sensor_W_m,
                                        const ClusteringConfig& config, ClusteringBackend backend) {
   const std::vector<Eigen::Vector3f> pts = preprocess(points_W, config);
+  // euclidean_clusters' path, less its check for non-finite points (preprocess
+  // keeps finite points only). The fast back end summarizes the clusters as
+  // it meets their points, in index order: summarize's sums, in its order.
   float tol_f = 0.0f;
   unsigned min_p = 0, max_p = 0;
+  if (!cluster_arguments(pts, config.tolerance_m, config.min_points, config.max_points, &tol_f, &min_p, &max_p)) {
+    return {};
+  }
   Components components;
-  // preprocess keeps finite points only. The fast back end summarizes the
-  // clusters as it meets their points, in index order: summarize's sums,
-  // in its order.
-  if (backend == ClusteringBackend::kFast &&
-      cluster_arguments(pts, config.tolerance_m, config.min_points, config.max_points, &tol_f, &min_p, &max_p) &&
-      fast_components(pts, tol_f, &components)) {
+  if (backend == ClusteringBackend::kFast && fast_components(pts, tol_f, &components)) {
     return summaries(pts, components, min_p, max_p, sensor_W_m);
   }
-  const auto clusters = euclidean_clusters(pts, config.tolerance_m, config.min_points, config.max_points, backend);
+  // PCL, or a grid too large for 62-bit keys (absurd extent / tolerance ratio).
+  const auto clusters = internal::pcl_euclidean_clusters(pts, tol_f, min_p, max_p);
   std::vector<PerceivedObstacle> out;
   out.reserve(clusters.size());
   for (const auto& c : clusters) out.push_back(summarize(pts, c, sensor_W_m));

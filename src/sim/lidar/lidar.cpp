@@ -28,9 +28,10 @@ struct ReturnWriter {
   float* range_out;
   int* object_out;
 
-  // The ray's column is floor((ray + 0.5) / channels), exact for fewer
-  // than 2^51 rays (the quotient is at least 0.5 / channels from an
-  // integer); the rest of return k but its point; its range [m].
+  // Writes return k's ring, range and object (all but its point) and
+  // returns its range [m], with its ray's column and channel in *col, *ch.
+  // The column is floor((ray + 0.5) / channels), exact for fewer than 2^51
+  // rays (the quotient is at least 0.5 / channels from an integer).
   double head(size_t k, size_t* col, size_t* ch) const {
     const std::uint32_t i = ray[k];
     *col = static_cast<size_t>((static_cast<double>(i) + 0.5) * per_channel);
@@ -44,15 +45,15 @@ struct ReturnWriter {
   void one(size_t k, const Vec3& o_W, const Mat3& R) const {
     size_t col = 0, ch = 0;
     const double r = head(k, &col, &ch);
-    const Vec3 d(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col], sin_el[ch]);
+    const Vec3 d = ScanPattern::direction_S(cos_el[ch], sin_el[ch], cos_az[col], sin_az[col]);
     const Vec3 p = o_W + r * (R * d);
     points[k] = p.cast<float>();
   }
 #if defined(__SSE2__)
-  // Returns k and k + 1 at once, by the operations Eigen makes of
-  // o + r * (R * d) for each: r folded into R, then rows x and y summed
-  // (a + b) + c and row z a + (b + c) (Lidar.ScanKeepsExactly... compares
-  // the two bit for bit).
+  // Returns k and k + 1 at once: direction_S's products, then the
+  // operations Eigen makes of o + r * (R * d) for each: r folded into R,
+  // rows x and y summed (a + b) + c and row z a + (b + c)
+  // (Lidar.ScanKeepsExactly... compares the two bit for bit).
   void two(size_t k, const Vec3& o_W, const Mat3& R) const {
     size_t col0 = 0, ch0 = 0, col1 = 0, ch1 = 0;
     const double r0 = head(k, &col0, &ch0);

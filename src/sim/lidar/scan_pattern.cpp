@@ -62,7 +62,7 @@ ScanPattern::ScanPattern(const LidarConfig& c) {
   for (size_t col = 0; col < static_cast<size_t>(columns_); ++col) {
     for (size_t ch = 0; ch < static_cast<size_t>(channels_); ++ch) {
       directions_S_[col * static_cast<size_t>(channels_) + ch] =
-          Vec3(cos_el_[ch] * cos_az_[col], cos_el_[ch] * sin_az_[col], sin_el_[ch]);
+          direction_S(cos_el_[ch], sin_el_[ch], cos_az_[col], sin_az_[col]);
     }
   }
   directions_S_f_ = to_float(directions_S_);

@@ -57,9 +57,12 @@ class ScanPattern {
   const std::vector<Vec3>& directions_S() const { return directions_S_; }
   const DirectionsF& directions_S_f() const { return directions_S_f_; }
   // The factors of every direction: directions_S()[col * channels + ch] is
-  // exactly Vec3(cos_el[ch] * cos_az[col], cos_el[ch] * sin_az[col],
-  // sin_el[ch]) (angles in rad), for a caller that rebuilds directions
-  // from 4 small tables rather than reading one of 24 bytes a ray.
+  // direction_S(cos_el[ch], sin_el[ch], cos_az[col], sin_az[col]) (angles
+  // in rad), for a caller that rebuilds directions from 4 small tables
+  // rather than reading one of 24 bytes a ray.
+  static Vec3 direction_S(double cos_el, double sin_el, double cos_az, double sin_az) {
+    return Vec3(cos_el * cos_az, cos_el * sin_az, sin_el);
+  }
   const std::vector<double>& cos_elevation() const { return cos_el_; }
   const std::vector<double>& sin_elevation() const { return sin_el_; }
   const std::vector<double>& cos_azimuth() const { return cos_az_; }
