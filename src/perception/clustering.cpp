@@ -105,28 +105,59 @@ inline std::int32_t floor_i32(double x) {
 static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "Vector3f is three packed floats");
 const float* flat(const std::vector<Eigen::Vector3f>& points) { return points.empty() ? nullptr : points[0].data(); }
 
-// out[j] = floor_i32(x[j] * inv) for j < m, every |x[j] * inv| < 1e9: with
-// SSE2, four at a time by the same operations (truncate to int32, back to
-// double, one down where that is above).
-void floors_of(const float* __restrict x, size_t m, double inv, std::int32_t* __restrict out) {
+#if defined(__SSE2__)
+// floor_i32(x * inv) of four floats, by its operations (truncate to int32,
+// back to double, one down where that is above).
+inline __m128i floor4(__m128 xf, __m128d vinv) {
+  const __m128d dl = _mm_mul_pd(_mm_cvtps_pd(xf), vinv);
+  const __m128d dh = _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(xf, xf)), vinv);
+  const __m128i tl = _mm_cvttpd_epi32(dl);
+  const __m128i th = _mm_cvttpd_epi32(dh);
+  const __m128d down_l = _mm_cmpgt_pd(_mm_cvtepi32_pd(tl), dl);  // all ones: -1 as int32
+  const __m128d down_h = _mm_cmpgt_pd(_mm_cvtepi32_pd(th), dh);
+  const __m128i t = _mm_unpacklo_epi64(tl, th);
+  const __m128i down =
+      _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(down_l), _mm_castpd_ps(down_h), _MM_SHUFFLE(2, 0, 2, 0)));
+  return _mm_add_epi32(t, down);
+}
+#endif
+
+// The float min and max of the coordinates x[j] in 12 lanes (lane j % 12,
+// so lane l holds axis l % 3) and out[j] = floor_i32(x[j] * inv) for j < m,
+// in one pass; with SSE2, 12 at a time. A value with |x[j] * inv| >= 1e9
+// gets an unspecified cell (the caller rejects such bounds).
+void floors_and_bounds(const float* __restrict x, size_t m, double inv, std::int32_t* __restrict out,
+                       std::array<float, 12>* lo_l, std::array<float, 12>* hi_l) {
+  lo_l->fill(std::numeric_limits<float>::infinity());
+  hi_l->fill(-std::numeric_limits<float>::infinity());
   size_t j = 0;
 #if defined(__SSE2__)
   const __m128d vinv = _mm_set1_pd(inv);
-  for (; j + 4 <= m; j += 4) {
-    const __m128 xf = _mm_loadu_ps(x + j);
-    const __m128d dl = _mm_mul_pd(_mm_cvtps_pd(xf), vinv);
-    const __m128d dh = _mm_mul_pd(_mm_cvtps_pd(_mm_movehl_ps(xf, xf)), vinv);
-    const __m128i tl = _mm_cvttpd_epi32(dl);
-    const __m128i th = _mm_cvttpd_epi32(dh);
-    const __m128d down_l = _mm_cmpgt_pd(_mm_cvtepi32_pd(tl), dl);  // all ones: -1 as int32
-    const __m128d down_h = _mm_cmpgt_pd(_mm_cvtepi32_pd(th), dh);
-    const __m128i t = _mm_unpacklo_epi64(tl, th);
-    const __m128i down =
-        _mm_castps_si128(_mm_shuffle_ps(_mm_castpd_ps(down_l), _mm_castpd_ps(down_h), _MM_SHUFFLE(2, 0, 2, 0)));
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + j), _mm_add_epi32(t, down));
+  __m128 mn[3], mx[3];
+  for (int q = 0; q < 3; ++q) {
+    mn[q] = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    mx[q] = _mm_set1_ps(-std::numeric_limits<float>::infinity());
+  }
+  for (; j + 12 <= m; j += 12) {
+    for (int q = 0; q < 3; ++q) {
+      const __m128 v = _mm_loadu_ps(x + j + 4 * q);
+      mn[q] = _mm_min_ps(mn[q], v);
+      mx[q] = _mm_max_ps(mx[q], v);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out + j + 4 * q), floor4(v, vinv));
+    }
+  }
+  for (int q = 0; q < 3; ++q) {
+    _mm_storeu_ps(lo_l->data() + 4 * q, mn[q]);
+    _mm_storeu_ps(hi_l->data() + 4 * q, mx[q]);
   }
 #endif
-  for (; j < m; ++j) out[j] = floor_i32(static_cast<double>(x[j]) * inv);
+  for (; j < m; ++j) {
+    const size_t l = j % 12;
+    (*lo_l)[l] = std::min((*lo_l)[l], x[j]);
+    (*hi_l)[l] = std::max((*hi_l)[l], x[j]);
+    const double v = static_cast<double>(x[j]) * inv;
+    out[j] = v > -1.0e9 && v < 1.0e9 ? floor_i32(v) : 0;
+  }
 }
 
 // Cell ids by packed cell key, in order of first appearance: open
@@ -216,29 +247,12 @@ struct CellGrid {
   std::array<std::uint64_t, 3> dims{};  // cells per axis, padding included
 };
 
-// The bounds of the cells floor(p * inv_cell) in *lo, *hi; false if a
-// coordinate / cell is outside (-1e9, 1e9). p * inv_cell is monotone in p,
-// so the bounds' cells are the cells' bounds.
-bool cell_bounds(const std::vector<Eigen::Vector3f>& points, double inv_cell, std::array<std::int64_t, 3>* lo,
-                 std::array<std::int64_t, 3>* hi) {
-  // Over the flat x y z array, 12 lanes (4 points) at a time: lane l holds
-  // axis l % 3.
-  const float* x = flat(points);
-  const size_t m = 3 * points.size();
-  std::array<float, 12> lo_l, hi_l;
-  lo_l.fill(std::numeric_limits<float>::infinity());
-  hi_l.fill(-std::numeric_limits<float>::infinity());
-  size_t j = 0;
-  for (; j + 12 <= m; j += 12) {
-    for (size_t l = 0; l < 12; ++l) {
-      lo_l[l] = std::min(lo_l[l], x[j + l]);
-      hi_l[l] = std::max(hi_l[l], x[j + l]);
-    }
-  }
-  for (size_t l = 0; j + l < m; ++l) {
-    lo_l[l] = std::min(lo_l[l], x[j + l]);
-    hi_l[l] = std::max(hi_l[l], x[j + l]);
-  }
+// The bounds of the cells floor(p * inv_cell) in *lo, *hi from the lanes
+// of floors_and_bounds; false if a coordinate / cell is outside (-1e9,
+// 1e9). p * inv_cell is monotone in p, so the bounds' cells are the cells'
+// bounds.
+bool cell_bounds(const std::array<float, 12>& lo_l, const std::array<float, 12>& hi_l, double inv_cell,
+                 std::array<std::int64_t, 3>* lo, std::array<std::int64_t, 3>* hi) {
   for (size_t k = 0; k < 3; ++k) {
     float lo_f = lo_l[k], hi_f = hi_l[k];
     for (size_t l = k + 3; l < 12; l += 3) {
@@ -255,17 +269,39 @@ bool cell_bounds(const std::vector<Eigen::Vector3f>& points, double inv_cell, st
   return true;
 }
 
+// The cell ids 0..keys.size()-1 in increasing order of their keys
+// (distinct, each below `bound`): an LSD radix sort, one pass per byte
+// that `bound - 1` has.
+std::vector<std::uint32_t> ids_by_key(const std::vector<std::uint64_t>& keys, std::uint64_t bound) {
+  const size_t cells = keys.size();
+  std::vector<std::uint32_t> order(cells), other(cells);
+  std::iota(order.begin(), order.end(), 0u);
+  for (int shift = 0; shift < 64 && (shift == 0 || ((bound - 1) >> shift) != 0); shift += 8) {
+    std::array<std::uint32_t, 257> at{};
+    for (std::uint32_t id : order) ++at[((keys[id] >> shift) & 0xFF) + 1];
+    for (size_t b = 1; b < at.size(); ++b) at[b] += at[b - 1];
+    for (std::uint32_t id : order) other[at[(keys[id] >> shift) & 0xFF]++] = id;
+    order.swap(other);
+  }
+  return order;
+}
+
 // The grid of cells floor(p * inv_cell) (anchored at the world origin),
 // shifted by their minimum and by `pad`, keyed x + X (y + Y z) (X, Y, Z
-// include `pad` empty cells on both sides). Each point's cell comes from a
-// hash of its key (consecutive points of a scan often share one); the cells
-// are then sorted by key and the points counted into them in input order.
+// include `pad` empty cells on both sides). The cells and the bounds come
+// from one pass over the coordinates; each point's cell id from a hash of
+// its key (consecutive points of a scan often share one); the cells are then
+// radix-sorted by key and the points counted into them in input order.
 // False if a coordinate / cell exceeds 1e9 or the grid needs more than 62
 // bits. Points must be finite.
 bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int pad, CellGrid* g) {
   const size_t n = points.size();
+  Scratch<std::int32_t> f;  // every point's cell, x y z
+  f.resize(3 * n);
+  std::array<float, 12> lo_l, hi_l;
+  floors_and_bounds(flat(points), 3 * n, inv_cell, f.data(), &lo_l, &hi_l);
   std::array<std::int64_t, 3> lo{}, hi{};
-  if (n > 0 && !cell_bounds(points, inv_cell, &lo, &hi)) return false;
+  if (n > 0 && !cell_bounds(lo_l, hi_l, inv_cell, &lo, &hi)) return false;
   double total = 1.0;
   for (size_t k = 0; k < 3; ++k) {
     const double span = static_cast<double>(hi[k] - lo[k]) + 1.0 + 2.0 * pad;
@@ -287,9 +323,6 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
   std::array<std::uint64_t, kCache> cache_key;
   std::array<std::uint32_t, kCache> cache_id{};
   cache_key.fill(~std::uint64_t{0});
-  Scratch<std::int32_t> f;  // every point's cell, x y z
-  f.resize(3 * n);
-  floors_of(flat(points), 3 * n, inv_cell, f.data());
   for (size_t i = 0; i < n; ++i) {
     std::array<std::uint64_t, 3> c{};
     for (size_t k = 0; k < 3; ++k) c[k] = static_cast<std::uint64_t>(f[3 * i + k] - lo[k] + pad);
@@ -303,21 +336,19 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
     id_of_point[i] = cache_id[s];
     ++count[cache_id[s]];
   }
-
-  // Cells in key order: rank_of_id.
   const std::vector<std::uint64_t>& key_of_id = map.key_of_id();
   const size_t cells = key_of_id.size();
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> by_key(cells);  // (key, id)
-  for (size_t id = 0; id < cells; ++id) by_key[id] = {key_of_id[id], static_cast<std::uint32_t>(id)};
-  std::sort(by_key.begin(), by_key.end());  // keys are distinct
+
+  // Cells in key order: rank_of_id.
+  const std::vector<std::uint32_t> by_key = ids_by_key(key_of_id, static_cast<std::uint64_t>(total));
   std::vector<std::uint32_t> rank_of_id(cells);
   g->cell_key.resize(cells);
   g->start.resize(cells + 1);
   int at = 0;
   for (size_t r = 0; r < cells; ++r) {
-    const std::uint32_t id = by_key[r].second;
+    const std::uint32_t id = by_key[r];
     rank_of_id[id] = static_cast<std::uint32_t>(r);
-    g->cell_key[r] = by_key[r].first;
+    g->cell_key[r] = key_of_id[id];
     g->start[r] = at;
     at += count[id];
   }
@@ -554,10 +585,21 @@ std::vector<PerceivedObstacle> summaries(const std::vector<Eigen::Vector3f>& poi
   size_t clusters = 0;
   const std::vector<int> cluster_of = cluster_of_label(c, min_points, max_points, &clusters);
   std::vector<Summary> sums(clusters);
+  // The cluster being added to is held in `cur` (a run of its points adds
+  // in registers, not through memory) and written back when another begins.
+  Summary cur;
+  int at = -1;
   for (size_t i = 0; i < points.size(); ++i) {
     const int k = cluster_of[static_cast<size_t>(c.label[i])];
-    if (k >= 0) sums[static_cast<size_t>(k)].add(points[i], sensor_W_m);
+    if (k < 0) continue;
+    if (k != at) {
+      if (at >= 0) sums[static_cast<size_t>(at)] = cur;
+      at = k;
+      cur = sums[static_cast<size_t>(k)];
+    }
+    cur.add(points[i], sensor_W_m);
   }
+  if (at >= 0) sums[static_cast<size_t>(at)] = cur;
   std::vector<PerceivedObstacle> out;
   out.reserve(clusters);
   for (const Summary& s : sums) out.push_back(s.obstacle());
