@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 
 namespace apfsim::sim {
@@ -123,6 +124,43 @@ TEST(BackendAgreement, EmbreeChannelPacketsGiveTheSingleRayHitsBitForBit) {
     channels.cast(Vec3(0, 0, 2), Mat3::Identity(), odd, 100.0, &b);
     EXPECT_EQ(a.object, b.object);
     EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0);
+  }
+}
+
+// From outside a world's bounds most packets cannot reach it and are not
+// cast (the S1 wall; the mixed world from 60-80 m and from above); every
+// hit is still the one single-ray casting finds, bit for bit. From inside,
+// nothing is left out.
+TEST(BackendAgreement, EmbreePacketsFromOutsideTheWorldSkipOnlyWhatCannotBeHit) {
+  const ScanPattern pattern{LidarConfig{}};
+  WorldGeometry wall;
+  wall.ground = true;
+  wall.obstacles.push_back(testing::box(Vec3(1, 20, 8), testing::pose(Vec3(20, 0, 4))));
+  const std::vector<std::pair<WorldGeometry, std::vector<Pose>>> cases = {
+      {wall, {{Vec3(0, 0, 2), 0.0, 0.0, 0.0}, {Vec3(12, 9, 2.5), 0.4, 0.1, -0.1}, {Vec3(18.9, 0, 1), 3.0, 0.0, 0.0}}},
+      {testing::mixed_world(7),
+       {{Vec3(80, 5, 3), 3.1, 0.05, 0.0}, {Vec3(-10, -62, 9), 1.6, -0.1, 0.2}, {Vec3(2, 3, 40), 0.3, 1.3, 0.1}}},
+  };
+  for (const auto& [g, outside] : cases) {
+    EmbreeRayCaster single(g, EmbreeRayCaster::Mode::kSingle);
+    EmbreeRayCaster packets(g, EmbreeRayCaster::Mode::kPacket16);
+    packets.set_layout(pattern.channels());
+    for (const Pose& ps : outside) {
+      const Mat3 R = testing::pose(ps.p, ps.yaw, ps.pitch, ps.roll).linear();
+      RayHits a, b;
+      single.cast(ps.p, R, pattern.directions_S(), 100.0, &a);
+      packets.cast_scan(ps.p, R, pattern, 100.0, &b);
+      EXPECT_GT(packets.last_cast_skipped(), 100u) << ps.p.transpose();
+      EXPECT_EQ(a.object, b.object);
+      ASSERT_EQ(a.range_m.size(), b.range_m.size());
+      EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0);
+      EXPECT_GT(std::count_if(a.object.begin(), a.object.end(), [](int o) { return o >= 0; }), 100);
+    }
+    RayHits inside;
+    packets.cast_scan(Vec3(10, 0.5, 2), Mat3::Identity(), pattern, 100.0, &inside);
+    if (&g == &cases[1].first) {
+      EXPECT_EQ(packets.last_cast_skipped(), 0u);
+    }
   }
 }
 

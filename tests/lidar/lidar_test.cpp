@@ -1,5 +1,6 @@
 #include "sim/lidar/bullet_ray_caster.hpp"
 #include "sim/lidar/embree_ray_caster.hpp"
+#include "sim/lidar/embree_rays.hpp"
 #include "sim/lidar/lidar.hpp"
 #include "test_worlds.hpp"
 
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <random>
 
 namespace apfsim::sim {
 namespace {
@@ -231,6 +233,83 @@ TEST(EmbreeGround, RangeIsTheClosedFormOfEigensFloatDirectionBitForBit) {
       EXPECT_GT(hits, 5000);
     }
   }
+}
+
+// The packet cull's test against the exact one: a segment that meets the
+// scene's bounds (slab test in long double on the bounds themselves) is
+// never reported as missing the grown box, whatever its direction (axis
+// aligned ones, with d = 0 on a face, included); and one that passes the
+// box 1 m away or more is reported as missing (the test does cull).
+TEST(EmbreeCull, SegmentMayMeetNeverMissesWhatTheExactSlabTestMeets) {
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<float> U(-1.0f, 1.0f);
+  // Distance of the segment from the box over 1025 samples (within
+  // tfar / 2048 of the true distance).
+  auto sampled_gap = [](const float lo[3], const float hi[3], const float o[3], const float d[3], float tfar) {
+    long double best = 1e30L;
+    for (int s = 0; s <= 1024; ++s) {
+      const long double t = static_cast<long double>(tfar) * s / 1024.0L;
+      long double g2 = 0.0L;
+      for (int a = 0; a < 3; ++a) {
+        const long double x = static_cast<long double>(o[a]) + t * d[a];
+        const long double g = std::max({0.0L, static_cast<long double>(lo[a]) - x, x - static_cast<long double>(hi[a])});
+        g2 += g * g;
+      }
+      best = std::min(best, std::sqrt(g2));
+    }
+    return best;
+  };
+  auto slab_meets = [](const float lo[3], const float hi[3], const float o[3], const float d[3], float tfar) {
+    long double t0 = 0.0L, t1 = tfar;
+    for (int a = 0; a < 3; ++a) {
+      if (d[a] == 0.0f) {
+        if (o[a] < lo[a] || o[a] > hi[a]) return false;
+        continue;
+      }
+      const long double u = (static_cast<long double>(lo[a]) - o[a]) / d[a];
+      const long double v = (static_cast<long double>(hi[a]) - o[a]) / d[a];
+      t0 = std::max(t0, std::min(u, v));
+      t1 = std::min(t1, std::max(u, v));
+    }
+    return t0 <= t1;
+  };
+  int meets = 0, far = 0;
+  for (int trial = 0; trial < 8000; ++trial) {
+    float lo[3], hi[3], o[3], d[3], aim[3];
+    const float scale = trial % 4 == 0 ? 2000.0f : 60.0f;
+    for (int a = 0; a < 3; ++a) {
+      const float c = scale * U(rng), h = 0.05f + 5.0f * (1.0f + U(rng));
+      lo[a] = c - h;
+      hi[a] = c + h;
+      o[a] = c + (trial % 3 == 0 ? 1.5f * scale : 40.0f) * U(rng);
+      aim[a] = c + (h + 0.5f) * U(rng);  // in the box or up to 0.5 m outside it
+      d[a] = trial % 2 == 0 ? aim[a] - o[a] : U(rng);
+    }
+    if (trial % 5 == 1) d[trial % 3] = 0.0f;           // parallel to a slab
+    if (trial % 7 == 2) o[trial % 3] = lo[trial % 3];  // and on its face
+    if (trial % 11 == 3) d[(trial + 1) % 3] = d[trial % 3] = 0.0f;
+    const float n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(n > 0.0f)) continue;
+    for (float& x : d) x /= n;
+    const float tfar = 100.0f * (0.5f + 0.5f * U(rng));
+    const embree_rays::CullBox b = embree_rays::cull_box(lo, hi, o, 100.0f);
+    const bool may = embree_rays::segment_may_meet(b, o[0], o[1], o[2], d[0], d[1], d[2], tfar);
+    if (slab_meets(lo, hi, o, d, tfar)) {
+      ++meets;
+      ASSERT_TRUE(may) << "trial " << trial;
+    } else if (sampled_gap(lo, hi, o, d, tfar) > 1.0L) {
+      ++far;
+      ASSERT_FALSE(may) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(meets, 1000);
+  EXPECT_GT(far, 1000);
+  // An empty scene's box meets nothing; its bounds come as lo > hi.
+  const float elo[3] = {1.0f, 1.0f, 1.0f}, ehi[3] = {-1.0f, -1.0f, -1.0f}, zero[3] = {0.0f, 0.0f, 0.0f};
+  const embree_rays::CullBox empty = embree_rays::cull_box(elo, ehi, zero, 100.0f);
+  EXPECT_TRUE(empty.empty);
+  EXPECT_FALSE(empty.contains(0.0f, 0.0f, 0.0f));
+  EXPECT_FALSE(embree_rays::segment_may_meet(empty, 0, 0, 0, 1, 0, 0, 100.0f));
 }
 
 // The scan's returns against the slow obvious loop over the caster's hits:

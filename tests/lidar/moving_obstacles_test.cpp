@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
 namespace apfsim::sim {
 namespace {
@@ -136,6 +137,33 @@ TEST(MovingObstacleCasts, EmbreeBackAtAnEarlierTimeGivesTheSameScanBitForBit) {
   EXPECT_NE(h0.range_m, h1.range_m);  // the obstacles moved
   EXPECT_EQ(h0.range_m, h2.range_m);
   EXPECT_EQ(h0.object, h2.object);
+}
+
+// Seen from outside both scenes' bounds, packets leave out what cannot be
+// hit, with the moving scene's bounds as set_time leaves them: at every
+// time the hits are single-ray casting's, bit for bit.
+TEST(MovingObstacleCasts, EmbreePacketsFromOutsideMatchSingleRaysAtEveryTime) {
+  const WorldGeometry g = moving_world();
+  const ScanPattern pattern{LidarConfig{}};
+  EmbreeRayCaster single(g, EmbreeRayCaster::Mode::kSingle);
+  EmbreeRayCaster packets(g, EmbreeRayCaster::Mode::kPacket16);
+  packets.set_layout(pattern.channels());
+  const Vec3 o(55, -20, 3);
+  const Mat3 R = pose(o, 2.8, 0.05, -0.03).linear();
+  long moving_hits = 0;
+  for (double t : {0.0, 1.5, 4.0, 7.0, 12.0}) {
+    single.set_time(t);
+    packets.set_time(t);
+    RayHits a, b;
+    single.cast(o, R, pattern.directions_S(), 100.0, &a);
+    packets.cast_scan(o, R, pattern, 100.0, &b);
+    EXPECT_GT(packets.last_cast_skipped(), 100u) << "t = " << t;
+    EXPECT_EQ(a.object, b.object) << "t = " << t;
+    ASSERT_EQ(a.range_m.size(), b.range_m.size());
+    EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0) << "t = " << t;
+    for (int obj : a.object) moving_hits += obj >= 12;  // the moving shapes follow the 12 static ones
+  }
+  EXPECT_GT(moving_hits, 50);
 }
 
 TEST(MovingObstacleCasts, StaticWorldIgnoresSetTime) {

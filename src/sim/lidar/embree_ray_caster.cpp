@@ -60,6 +60,16 @@ struct EmbreeLayer {
   std::vector<int> object_of_geom;   // geomID -> obstacle index / kHitGround
   unsigned analytic_geom = RTC_INVALID_GEOMETRY_ID;
   std::vector<Analytic> analytic;    // user primitives (primID = index)
+  float bounds_lo[3] = {0.0f, 0.0f, 0.0f}, bounds_hi[3] = {-1.0f, -1.0f, -1.0f};  // of the committed scene
+  void read_bounds() {
+    RTCBounds b;
+    rtcGetSceneBounds(scene, &b);
+    const float lo[3] = {b.lower_x, b.lower_y, b.lower_z}, hi[3] = {b.upper_x, b.upper_y, b.upper_z};
+    for (int a = 0; a < 3; ++a) {
+      bounds_lo[a] = lo[a];
+      bounds_hi[a] = hi[a];
+    }
+  }
   int object(unsigned geom, unsigned prim) const {
     return geom == analytic_geom ? analytic[prim].object : object_of_geom[geom];
   }
@@ -220,6 +230,7 @@ struct EmbreeRayCaster::Impl {
       rtcCommitGeometry(rtcGetGeometry(moving.scene, moving.analytic_geom));
     }
     rtcCommitScene(moving.scene);
+    moving.read_bounds();
     time_s = t_s;
   }
 };
@@ -251,9 +262,11 @@ EmbreeRayCaster::EmbreeRayCaster(const WorldGeometry& geometry, Mode mode, const
   }
   m.add_analytic_geometry(&m.fixed);
   rtcCommitScene(m.fixed.scene);
+  m.fixed.read_bounds();
   if (m.moving.scene) {
     m.add_analytic_geometry(&m.moving);
     rtcCommitScene(m.moving.scene);
+    m.moving.read_bounds();
   }
   m.check("scene commit");
 }
@@ -279,6 +292,12 @@ struct CastJob {
   const RaySoA* rays = nullptr;           // kSingle, kStream: directions and tfar per ray
   const DirectionsF* dirs_S = nullptr;    // kPacket16: sensor-frame directions
   embree_rays::RayFrame frame{};          // kPacket16: what prepare_ray needs
+  // kPacket16: the packets that surely miss a layer's box skip that layer
+  // (null: the origin is inside the box, every packet is cast).
+  const embree_rays::CullBox* fixed_cull = nullptr;
+  const embree_rays::CullBox* moving_cull = nullptr;
+  embree_rays::CullBox fixed_box, moving_box;
+  size_t skipped = 0;  // (packet, layer) casts left out
   RayHits* out = nullptr;
   RTCIntersectContext ctx;
 };
@@ -359,23 +378,44 @@ void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRa
   }
 }
 
+// Whether a lane k < cnt of the packet may meet the box (always without one).
+bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt) {
+  if (box == nullptr) return true;
+  bool any = false;
+  for (size_t k = 0; k < cnt; ++k) {
+    any |= embree_rays::segment_may_meet(*box, p.ray.org_x[k], p.ray.org_y[k], p.ray.org_z[k], p.ray.dir_x[k],
+                                         p.ray.dir_y[k], p.ray.dir_z[k], p.ray.tfar[k]);
+  }
+  return any;
+}
+
 // One packet, lane k (k < cnt) the ray ray_of(k), cast against the static
 // layer and then, with tfar cut to its hits, against the moving one; each
-// ray's range and object written once.
+// ray's range and object written once. A layer whose box no lane can reach
+// is not cast against: Embree would find nothing there, and leave the
+// packet as it is.
 template <bool kFull = false, class RayOf>
 void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
                 RTCRayHit16* p, int* valid) {
   LaneHits lanes;
   fill_packet<kFull>(*job, cnt, ray_of, valid, p, &lanes);
-  rtcIntersect16(valid, fixed.scene, &job->ctx, p);
-  lanes.record(fixed, *p, cnt);
+  if (may_meet(job->fixed_cull, *p, cnt)) {
+    rtcIntersect16(valid, fixed.scene, &job->ctx, p);
+    lanes.record(fixed, *p, cnt);
+  } else {
+    ++job->skipped;
+  }
   if (moving != nullptr) {
-    for (size_t k = 0; k < 16; ++k) {
-      p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-      p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    if (may_meet(job->moving_cull, *p, cnt)) {
+      for (size_t k = 0; k < 16; ++k) {
+        p->hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        p->hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, moving->scene, &job->ctx, p);
+      lanes.record(*moving, *p, cnt);
+    } else {
+      ++job->skipped;
     }
-    rtcIntersect16(valid, moving->scene, &job->ctx, p);
-    lanes.record(*moving, *p, cnt);
   }
   for (size_t k = 0; k < cnt; ++k) {
     job->out->range_m[ray_of(k)] = lanes.range[k];
@@ -491,6 +531,13 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
     // ray before the cast, and each ray's hit written once.
     job.dirs_S = &dirs_S;
     job.frame = embree_rays::ray_frame(R_f, job.ox, job.oy, job.oz, job.tfar, impl_->ground);
+    const float origin[3] = {job.ox, job.oy, job.oz};
+    job.fixed_box = embree_rays::cull_box(impl_->fixed.bounds_lo, impl_->fixed.bounds_hi, origin, job.tfar);
+    if (!job.fixed_box.contains(job.ox, job.oy, job.oz)) job.fixed_cull = &job.fixed_box;
+    if (impl_->moving.scene != nullptr) {
+      job.moving_box = embree_rays::cull_box(impl_->moving.bounds_lo, impl_->moving.bounds_hi, origin, job.tfar);
+      if (!job.moving_box.contains(job.ox, job.oy, job.oz)) job.moving_cull = &job.moving_box;
+    }
     out->range_m.resize(job.n);
     out->object.resize(job.n);
   } else {
@@ -510,6 +557,7 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
       impl_->cast_packet16(&job);
       break;
   }
+  last_skipped_ = job.skipped;
 }
 
 }  // namespace apfsim::sim

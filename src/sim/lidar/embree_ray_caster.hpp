@@ -14,6 +14,12 @@
 //    a quad in the BVH it cost a fifth of a scan: every ray's traversal
 //    starts in a 2 km box.)
 //
+// Packets (kPacket16) from an origin outside a scene's bounds are first
+// tested against those bounds, grown by a margin over float rounding
+// (embree_rays::cull_box): a packet none of whose rays can reach them is not
+// cast against that scene. A world seen from outside (S1's wall, or far
+// obstacles) skips most of its packets; from inside, nothing is tested.
+//
 // Moving obstacles (Shape::motion.moving()) live in a second, dynamic scene
 // of the same representation, re-placed by set_time at their closed-form
 // pose (mesh and box vertices rewritten from the shape frame and the meshes'
@@ -65,6 +71,11 @@ class EmbreeRayCaster final : public RayCaster {
   void cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const ScanPattern& pattern, double range_max_m,
                  RayHits* out) override;
   const char* name() const override { return "embree"; }
+  // Packet mode: how many (packet, scene) casts the last cast left out
+  // because no ray of the packet could reach that scene's bounds (from an
+  // origin outside them). Those rays' hits are what Embree would have
+  // given: it finds nothing outside the bounds.
+  size_t last_cast_skipped() const { return last_skipped_; }
   void set_layout(int rays_per_column) override { rays_per_column_ = rays_per_column < 1 ? 1 : rays_per_column; }
 
  private:
@@ -74,6 +85,7 @@ class EmbreeRayCaster final : public RayCaster {
   std::unique_ptr<Impl> impl_;
   Mode mode_;
   int rays_per_column_ = 1;
+  size_t last_skipped_ = 0;
 };
 
 }  // namespace apfsim::sim

@@ -1,5 +1,7 @@
 #include "sim/lidar/embree_rays.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace apfsim::sim::embree_rays {
@@ -24,6 +26,22 @@ void ray_pass(size_t n, const float* __restrict sx, const float* __restrict sy, 
 }
 
 }  // namespace
+
+CullBox cull_box(const float lo[3], const float hi[3], const float origin[3], float t_max) {
+  CullBox b;
+  float scale = t_max;
+  for (int a = 0; a < 3; ++a) {
+    if (!(lo[a] <= hi[a])) return b;  // empty (or NaN) bounds
+    scale = std::max({scale, std::abs(lo[a]), std::abs(hi[a]), std::abs(origin[a])});
+  }
+  const float margin = 1e-3f + 1e-5f * scale;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = lo[a] - margin;
+    b.hi[a] = hi[a] + margin;
+  }
+  b.empty = false;
+  return b;
+}
 
 RayFrame ray_frame(const Eigen::Matrix3f& R, float ox, float oy, float oz, float t_max, const GroundPlane& ground) {
   return {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2), ox, oy, oz, t_max, ground};

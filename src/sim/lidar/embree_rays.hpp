@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <vector>
 
 namespace apfsim::sim::embree_rays {
@@ -54,6 +55,40 @@ inline PreparedRay prepare_ray(const RayFrame& f, float x, float y, float z) {
   const bool ground = g.on & (wz != 0.0f) & (t >= 0.0f) & (t <= f.t_max) & (hx >= g.x_lo) & (hx <= g.x_hi) &
                       (hy >= g.y_lo) & (hy <= g.y_hi);
   return {wx, wy, wz, ground ? t : f.t_max, ground};
+}
+
+// A box that every hit a scene can report lies in, for skipping the
+// packets that cannot reach it: the scene's bounds grown by a margin
+// (cull_box) [m, scene frame]. An empty scene has an empty box.
+struct CullBox {
+  bool empty = true;
+  float lo[3] = {0.0f, 0.0f, 0.0f}, hi[3] = {0.0f, 0.0f, 0.0f};
+  bool contains(float x, float y, float z) const {
+    return !empty && x >= lo[0] && x <= hi[0] && y >= lo[1] && y <= hi[1] && z >= lo[2] && z <= hi[2];
+  }
+};
+// The bounds lo..hi (Embree's rtcGetSceneBounds; lo > hi on an axis: an
+// empty scene) grown by 1 mm plus 1e-5 of the largest of |lo|, |hi|,
+// |origin| and t_max on every side. Embree reports a hit at t <= tfar only
+// where the ray, in its float arithmetic, meets a primitive inside the
+// bounds; the exact ray o + t d there lies within its rounding (about 1e-7
+// of those magnitudes) of the bounds, far inside the margin.
+CullBox cull_box(const float lo[3], const float hi[3], const float origin[3], float t_max);
+// Whether the segment o + t d, t in [0, tfar] (float o, d and tfar as
+// Embree takes them), can meet the box: false only if it surely does not.
+// A slab test in float; its rounding (relative 1e-7 of t) is far inside the
+// box's margin, and a NaN (d = 0 on a slab's face) leaves the axis open.
+inline bool segment_may_meet(const CullBox& b, float ox, float oy, float oz, float dx, float dy, float dz,
+                             float tfar) {
+  const float o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
+  float t0 = 0.0f, t1 = tfar;
+  for (int a = 0; a < 3; ++a) {
+    const float inv = 1.0f / d[a];
+    const float u = (b.lo[a] - o[a]) * inv, v = (b.hi[a] - o[a]) * inv;
+    t0 = std::max(t0, std::min(u, v));
+    t1 = std::min(t1, std::max(u, v));
+  }
+  return !b.empty && t0 <= t1;
 }
 
 // Every ray's world direction R_WS * d_S and tfar into *rays, and *out
