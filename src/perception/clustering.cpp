@@ -243,7 +243,6 @@ struct CellGrid {
   Scratch<float> pts;                   // 3 per point, in cell order [m]
   Scratch<int> point_index;             // input index of every point of pts
   Scratch<int> cell_of_point;           // per input point
-  std::vector<float> box;               // 6 per cell: AABB lo xyz, hi xyz [m] (cell_boxes)
   std::array<std::uint64_t, 3> dims{};  // cells per axis, padding included
 };
 
@@ -371,33 +370,43 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
   return true;
 }
 
-// Axis-aligned bounding box of the points of every cell [m].
-void cell_boxes(CellGrid* g) {
-  const size_t cells = g->cell_key.size();
-  const std::vector<int>& start = g->start;
-  const Scratch<float>& pts = g->pts;
-  g->box.resize(6 * cells);  // lo xyz, hi xyz
-  for (size_t c = 0; c < cells; ++c) {
-    float* b = &g->box[6 * c];
+// Axis-aligned bounding boxes of the grid's cells [m], each made the first
+// time it is asked for (most cell pairs are joined before their boxes are
+// needed).
+class CellBoxes {
+ public:
+  explicit CellBoxes(const CellGrid& g) : g_(g), box_(6 * g.cell_key.size()), made_(g.cell_key.size(), 0) {}
+  // lo xyz, hi xyz of cell c.
+  const float* of(size_t c) {
+    float* b = &box_[6 * c];
+    if (made_[c]) return b;
     for (int a = 0; a < 3; ++a) {
       b[a] = std::numeric_limits<float>::infinity();
       b[3 + a] = -std::numeric_limits<float>::infinity();
     }
-    for (int k = start[c]; k < start[c + 1]; ++k) {
+    for (int k = g_.start[c]; k < g_.start[c + 1]; ++k) {
       for (int a = 0; a < 3; ++a) {
-        const float v = pts[3 * static_cast<size_t>(k) + static_cast<size_t>(a)];
+        const float v = g_.pts[3 * static_cast<size_t>(k) + static_cast<size_t>(a)];
         b[a] = std::min(b[a], v);
         b[3 + a] = std::max(b[3 + a], v);
       }
     }
+    made_[c] = 1;
+    return b;
   }
-}
+
+ private:
+  const CellGrid& g_;
+  std::vector<float> box_;
+  std::vector<char> made_;
+};
 
 // Joins two cells of the grid if any of their point pairs passes PCL's test
 // (squared distance < r2, float): by the AABBs alone where they decide it.
 struct CellJoiner {
   const CellGrid& g;
   UnionFind& uf;
+  CellBoxes& boxes;
   float r2;     // squared tolerance [m^2]
   double far2;  // AABB gap^2 above this: surely apart [m^2]
   double near2; // AABB span^2 below this: surely within tol [m^2]
@@ -409,8 +418,8 @@ struct CellJoiner {
     const int ra = *ra_io;
     const int rb = uf.find(static_cast<int>(b));
     if (ra == rb) return;
-    const float* ba = &g.box[6 * a];
-    const float* bb = &g.box[6 * b];
+    const float* ba = boxes.of(a);
+    const float* bb = boxes.of(b);
     double gap2 = 0.0, span2 = 0.0;
     for (int k = 0; k < 3; ++k) {
       const double gk = std::max({0.0, static_cast<double>(bb[k]) - ba[3 + k], static_cast<double>(ba[k]) - bb[3 + k]});
@@ -498,6 +507,20 @@ void cells_by_coordinates(const std::vector<Eigen::Vector3f>& points, double inv
   g->start.push_back(static_cast<int>(n));
 }
 
+// The cells of consecutive input points that pass PCL's test, joined: a
+// scan's neighbouring returns, which are most of the edges that connect a
+// cluster's cells. Every join is an edge of the neighbour graph, so the
+// components are the same; join_neighbour_cells then finds most cell
+// pairs already joined and looks at fewer points.
+void unite_consecutive_points(const std::vector<Eigen::Vector3f>& points, const CellGrid& g, float r2, UnionFind* uf) {
+  for (size_t i = 1; i < points.size(); ++i) {
+    const int a = g.cell_of_point[i - 1], b = g.cell_of_point[i];
+    if (a == b || !(dist2_flann(points[i - 1].data(), points[i].data()) < r2)) continue;
+    const int ra = uf->find(a), rb = uf->find(b);
+    if (ra != rb) uf->unite_roots(ra, rb);
+  }
+}
+
 // The fast back end. Cells have edge s = tol / sqrt(3) * (1 - 1e-4), so any
 // two points of one cell are closer than tol (always neighbours, with a wide
 // margin over float rounding) and a neighbour can be at most 2 cells away per
@@ -526,12 +549,13 @@ bool fast_components(const std::vector<Eigen::Vector3f>& points, float tol_f, Co
 
   CellGrid grid;
   if (!build_grid(points, inv, 2, &grid)) return false;
-  cell_boxes(&grid);
 
   UnionFind uf(grid.cell_key.size());
+  unite_consecutive_points(points, grid, r2, &uf);
   const double far2 = r2d * (1.0 + 1e-5);
   const double near2 = r2d * (1.0 - 1e-5);
-  const CellJoiner try_join{grid, uf, r2, far2, near2};
+  CellBoxes boxes(grid);
+  const CellJoiner try_join{grid, uf, boxes, r2, far2, near2};
   join_neighbour_cells(grid, neighbour_row_offsets(grid.dims[0], grid.dims[0] * grid.dims[1]), try_join);
 
   // Labels are the roots (the smallest cell of each component).
@@ -585,21 +609,19 @@ std::vector<PerceivedObstacle> summaries(const std::vector<Eigen::Vector3f>& poi
   size_t clusters = 0;
   const std::vector<int> cluster_of = cluster_of_label(c, min_points, max_points, &clusters);
   std::vector<Summary> sums(clusters);
-  // The cluster being added to is held in `cur` (a run of its points adds
-  // in registers, not through memory) and written back when another begins.
-  Summary cur;
-  int at = -1;
-  for (size_t i = 0; i < points.size(); ++i) {
+  // A run of points of one cluster adds to a local copy of its sums (kept
+  // in registers, not updated through memory point by point).
+  const size_t n = points.size();
+  for (size_t i = 0; i < n;) {
     const int k = cluster_of[static_cast<size_t>(c.label[i])];
-    if (k < 0) continue;
-    if (k != at) {
-      if (at >= 0) sums[static_cast<size_t>(at)] = cur;
-      at = k;
-      cur = sums[static_cast<size_t>(k)];
+    if (k < 0) {
+      ++i;
+      continue;
     }
-    cur.add(points[i], sensor_W_m);
+    Summary run = sums[static_cast<size_t>(k)];
+    for (; i < n && cluster_of[static_cast<size_t>(c.label[i])] == k; ++i) run.add(points[i], sensor_W_m);
+    sums[static_cast<size_t>(k)] = run;
   }
-  if (at >= 0) sums[static_cast<size_t>(at)] = cur;
   std::vector<PerceivedObstacle> out;
   out.reserve(clusters);
   for (const Summary& s : sums) out.push_back(s.obstacle());
