@@ -102,6 +102,8 @@ PhysicsWorld::PhysicsWorld(const VehicleModel& vehicle, const WorldGeometry& wor
 
   cmd_N_.assign(params_.rotors.size(), 0.0);
   thrust_N_.assign(params_.rotors.size(), 0.0);
+  // Exact discretisation of the first-order motor lag over one step.
+  for (const RotorParams& r : params_.rotors) lag_alpha_.push_back(1.0 - std::exp(-dt_s_ / r.time_constant_s));
 }
 
 PhysicsWorld::~PhysicsWorld() {
@@ -188,9 +190,7 @@ void PhysicsWorld::step() {
   btVector3 torque_B(0, 0, 0);
   for (size_t i = 0; i < params_.rotors.size(); ++i) {
     const RotorParams& r = params_.rotors[i];
-    // Exact discretisation of the first-order motor lag.
-    const double alpha = 1.0 - std::exp(-dt_s_ / r.time_constant_s);
-    thrust_N_[i] += alpha * (cmd_N_[i] - thrust_N_[i]);
+    thrust_N_[i] += lag_alpha_[i] * (cmd_N_[i] - thrust_N_[i]);
     const btVector3 f_W = z_W * thrust_N_[i];
     body.applyForce(f_W, R * bt(r.p_B_m));
     torque_B += btVector3(0, 0, -r.spin_dir * r.drag_torque_coeff_m * thrust_N_[i]);

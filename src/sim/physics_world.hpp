@@ -101,6 +101,7 @@ class PhysicsWorld {
   VehicleParams params_;
   std::vector<double> cmd_N_;
   std::vector<double> thrust_N_;
+  std::vector<double> lag_alpha_;  // per rotor: 1 - exp(-dt / time constant)
   double dt_s_;
   double time_s_ = 0.0;
   Vec3 origin_W_m_ = Vec3::Zero();

@@ -128,6 +128,7 @@ void DenseQpSolver::append_active(int row, int side, double curvature, double mu
   // New last row of the Cholesky factor: [l' sqrt(curvature)].
   for (int c = 0; c < k_; ++c) L_(k_, c) = l_(c);
   L_(k_, k_) = std::sqrt(curvature);
+  eqp_current_ = false;
   act_row_[k_] = row;
   act_side_[k_] = side;
   mu_(k_) = mu;
@@ -136,6 +137,7 @@ void DenseQpSolver::append_active(int row, int side, double curvature, double mu
 }
 
 void DenseQpSolver::remove_active(int pos) {
+  eqp_current_ = false;
   const int k = k_;
   const int q = k - 1 - pos;  // size of the trailing block after removal
   for (int j = 0; j < q; ++j) w_(j) = L_(pos + 1 + j, pos);
@@ -183,9 +185,11 @@ void DenseQpSolver::solve_working_set_eqp() {
   for (int a = 0; a < k_; ++a) {
     x_.noalias() -= (mu_(a) * static_cast<double>(act_side_[a])) * hinv_row(act_row_[a]);
   }
+  eqp_current_ = true;
 }
 
 void DenseQpSolver::refine_working_set_eqp(const Eigen::VectorXd& g) {
+  eqp_current_ = false;
   // Residuals r1 = H x + g + N mu, r2 = N' x - beta; correction
   //   dmu = S^-1 (r2 - N' H^-1 r1),  dx = -H^-1 (r1 + N dmu).
   z_.noalias() = H_ * x_;
@@ -313,7 +317,10 @@ int DenseQpSolver::make_dual_feasible() {
     remove_active(worst);
     ++drops;
   }
-  if (k_ == 0) x_ = x0_;
+  if (k_ == 0) {
+    x_ = x0_;  // what solve_working_set_eqp gives an empty working set
+    eqp_current_ = true;
+  }
   return drops;
 }
 
@@ -366,6 +373,7 @@ int DenseQpSolver::blocking_working_row(double* t2) const {
 }
 
 void DenseQpSolver::take_step(bool primal, double t) {
+  eqp_current_ = false;
   if (primal) {
     // z = -(m_p - M_W r)
     z_ = -mp_;
@@ -425,8 +433,10 @@ Status DenseQpSolver::primal_iterations(int* iterations) {
 void DenseQpSolver::polish(const Eigen::VectorXd& g, Status* status) {
   // Clean recomputation of the multipliers and x from the final working set,
   // then iterative refinement of the KKT system with the exact H (the cached
-  // inverse carries an error of order cond(H) * eps).
-  solve_working_set_eqp();
+  // inverse carries an error of order cond(H) * eps). When nothing changed
+  // since make_dual_feasible's last solve (most warm-started ticks), its mu
+  // and x are that recomputation already, bit for bit.
+  if (!eqp_current_) solve_working_set_eqp();
   for (int it = 0; it < settings_.refinement_steps; ++it) refine_working_set_eqp(g);
   if (!x_.allFinite()) *status = Status::Error(Status::Code::kNonFinite, "qp: not finite");
 }
@@ -451,6 +461,7 @@ Status DenseQpSolver::solve(const Eigen::VectorXd& g, const Eigen::VectorXd& lb,
   }
   set_bounds(lb, ub, lA, uA);
   x0_.noalias() = -Hinv_ * g;
+  eqp_current_ = false;
   start_working_set(warm_start);
   // Make the start dual feasible, then add violated rows until none is left.
   int iterations = make_dual_feasible();

@@ -180,6 +180,9 @@ class DenseQpSolver {
   Eigen::VectorXd lo_, hi_;
   std::vector<ActiveRow> warm_;
   bool factor_valid_ = false;  // L_ / act_* hold the factored working set warm_
+  // mu_ and x_ are solve_working_set_eqp's for the current x0_, bounds and
+  // working set (nothing has changed them since it ran).
+  bool eqp_current_ = false;
 };
 
 }  // namespace apfsim::control
