@@ -312,6 +312,35 @@ TEST(DenseQp, InputChecksReportNaNFirstThenCrossedBoundsThenCrossedRows) {
 }
 
 
+// The checks go over two pairs at a time and then a scalar tail: a NaN in
+// either bound, or a crossing, is found at every position of vectors of
+// every length from 1 to 9, in the box rows and in the general rows.
+TEST(DenseQp, InputChecksFindANaNOrACrossingAtEveryPosition) {
+  using C = Status::Code;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int n = 1; n <= 9; ++n) {
+    DenseQpSolver s;
+    const MatrixXd A = MatrixXd::Ones(n, n) + MatrixXd::Identity(n, n);
+    ASSERT_TRUE(s.setup(MatrixXd::Identity(n, n), A).ok());
+    const VectorXd g = VectorXd::Zero(n), lo = -VectorXd::Ones(n), up = VectorXd::Ones(n);
+    QpResult r;
+    ASSERT_TRUE(s.solve(g, lo, up, lo, up, &r).ok()) << n;
+    for (int i = 0; i < n; ++i) {
+      for (int which = 0; which < 4; ++which) {
+        VectorXd lb = lo, ub = up, lA = lo, uA = up;
+        VectorXd* v[4] = {&lb, &ub, &lA, &uA};
+        (*v[which])(i) = nan;
+        EXPECT_EQ(s.solve(g, lb, ub, lA, uA, &r).code, C::kNonFinite) << n << " " << i << " " << which;
+      }
+      VectorXd crossed = lo;
+      crossed(i) = 2.0;
+      EXPECT_EQ(s.solve(g, crossed, up, lo, up, &r).message, "qp: lb > ub") << n << " " << i;
+      EXPECT_EQ(s.solve(g, lo, up, crossed, up, &r).message, "qp: lA > uA") << n << " " << i;
+    }
+  }
+}
+
+
 // Without the dual report a solver gives the same plans bit for bit, the
 // same iteration counts and the same warm starts over a sequence of solves
 // (the MPC's use), and says plainly that it reported nothing else.

@@ -5,6 +5,10 @@
 #include <limits>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace apfsim::control {
 
 namespace {
@@ -17,12 +21,25 @@ bool all_finite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 void check_pairs(const Eigen::VectorXd& l, const Eigen::VectorXd& u, bool* nan, bool* crossed) {
   const double* a = l.data();
   const double* b = u.data();
-  bool n = false, c = false;
-  for (Eigen::Index i = 0; i < l.size(); ++i) {
-    n |= (static_cast<int>(std::isnan(a[i])) | static_cast<int>(std::isnan(b[i]))) != 0;
+  const Eigen::Index n = l.size();
+  bool nn = false, c = false;
+  Eigen::Index i = 0;
+#if defined(__SSE2__)
+  // Two pairs at a time: unordered (a NaN in either) and a > b (false with a NaN).
+  __m128d vn = _mm_setzero_pd(), vc = _mm_setzero_pd();
+  for (; i + 2 <= n; i += 2) {
+    const __m128d x = _mm_loadu_pd(a + i), y = _mm_loadu_pd(b + i);
+    vn = _mm_or_pd(vn, _mm_cmpunord_pd(x, y));
+    vc = _mm_or_pd(vc, _mm_cmpgt_pd(x, y));
+  }
+  nn = _mm_movemask_pd(vn) != 0;
+  c = _mm_movemask_pd(vc) != 0;
+#endif
+  for (; i < n; ++i) {
+    nn |= (static_cast<int>(std::isnan(a[i])) | static_cast<int>(std::isnan(b[i]))) != 0;
     c |= a[i] > b[i];
   }
-  *nan = *nan || n;
+  *nan = *nan || nn;
   *crossed = *crossed || c;
 }
 }  // namespace
@@ -327,34 +344,56 @@ int DenseQpSolver::make_dual_feasible() {
 bool DenseQpSolver::most_violated_row(int* row, int* side) {
   if (mA_ > 0) A_product_.apply(A_, x_, &sA_);
   const double tol = settings_.primal_tolerance;
-  int p = -1;
-  int sp = 0;
-  double best = 0.0;
   const bool rel = settings_.select_relative_to_range;
-  for (int i = 0; i < n_ + mA_; ++i) {
-    if (in_active_[i]) continue;
-    const double si = i < n_ ? x_(i) : sA_(i - n_);
-    const double up = si - hi_(i);
-    const double dn = lo_(i) - si;
-    if (up <= tol && dn <= tol) continue;
+  ViolatedRow best;
+  // Box rows compare x, general rows A x; rows in increasing order.
+  scan_violations(x_.data(), 0, n_, tol, rel, &best);
+  scan_violations(sA_.data(), n_, mA_, tol, rel, &best);
+  *row = best.row;
+  *side = best.side;
+  return best.row >= 0;
+}
+
+// Rows first..first+count-1 with values s[0..count-1], in order: the row
+// outside the working set whose violation (scaled by 1 / range when `rel`)
+// is largest, where it beats *best. With SSE2 the rows are first tested two
+// at a time for a violation beyond tol (almost none has one); the rows that
+// have one take the scalar rule, in order, so the pick is the same.
+void DenseQpSolver::scan_violations(const double* s, int first, int count, double tol, bool rel,
+                                    ViolatedRow* best) const {
+  const double* hi = hi_.data() + first;
+  const double* lo = lo_.data() + first;
+  auto consider = [&](int j) {
+    const int i = first + j;
+    if (in_active_[static_cast<size_t>(i)]) return;
+    const double up = s[j] - hi[j];
+    const double dn = lo[j] - s[j];
+    if (up <= tol && dn <= tol) return;
     double w = 1.0;
     if (rel) {
-      const double range = hi_(i) - lo_(i);
+      const double range = hi[j] - lo[j];
       if (std::isfinite(range)) w = 1.0 / std::max(range, 1e-9);
     }
-    if (up > tol && up * w > best) {
-      best = up * w;
-      p = i;
-      sp = 1;
-    } else if (dn > tol && dn * w > best) {
-      best = dn * w;
-      p = i;
-      sp = -1;
+    if (up > tol && up * w > best->value) {
+      *best = ViolatedRow{i, 1, up * w};
+    } else if (dn > tol && dn * w > best->value) {
+      *best = ViolatedRow{i, -1, dn * w};
     }
+  };
+  int j = 0;
+#if defined(__SSE2__)
+  const __m128d vtol = _mm_set1_pd(tol);
+  for (; j + 2 <= count; j += 2) {
+    const __m128d v = _mm_loadu_pd(s + j);
+    const __m128d up = _mm_sub_pd(v, _mm_loadu_pd(hi + j));
+    const __m128d dn = _mm_sub_pd(_mm_loadu_pd(lo + j), v);
+    const int m = _mm_movemask_pd(_mm_or_pd(_mm_cmpgt_pd(up, vtol), _mm_cmpgt_pd(dn, vtol)));
+    if (m == 0) continue;  // neither row is violated beyond tol (nor NaN: consider skips those too)
+    if (m & 1) consider(j);
+    if (m & 2) consider(j + 1);
   }
-  *row = p;
-  *side = sp;
-  return p >= 0;
+#endif
+  for (; j < count; ++j) consider(j);
 }
 
 int DenseQpSolver::blocking_working_row(double* t2) const {

@@ -143,6 +143,12 @@ class DenseQpSolver {
   int make_dual_feasible();
   // Most violated row outside the working set (rows are unit-norm); false if none.
   bool most_violated_row(int* row, int* side);
+  struct ViolatedRow {
+    int row = -1;
+    int side = 0;
+    double value = 0.0;  // its (scaled) violation
+  };
+  void scan_violations(const double* s, int first, int count, double tol, bool rel, ViolatedRow* best) const;
   // Ratio test over the working set: index to drop (-1 if none), step *t2.
   int blocking_working_row(double* t2) const;
   // Step of length t: x along z = -(m_p - M_W r) if primal, mu down by t r.
