@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -135,6 +136,36 @@ TEST(CubicSplinePath, DistanceToStraightLine) {
   EXPECT_NEAR(path.distance_to_path_m(Vec3(13, 4, 0)), 5.0, 1e-12);   // beyond the end
   EXPECT_NEAR(path.distance_to_path_m(Vec3(-3, 0, -4)), 5.0, 1e-12);  // before the start
   EXPECT_NEAR(path.distance_to_path_m(Vec3(7, 0, 0)), 0.0, 1e-12);
+}
+
+// Skipping the segments whose control-point box is farther than a sample
+// already seen leaves the distance and the nearest s as the full search
+// gives them, bit for bit: random paths of 2 to 30 waypoints (tight turns,
+// doubling back, long legs) and points near, on and far from them.
+TEST(CubicSplinePath, SkippingFarSegmentsGivesTheFullSearchBitForBit) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int skipped_some = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int points = 2 + trial % 29;
+    const double scale = trial % 3 == 0 ? 2.0 : 40.0;
+    std::vector<Vec3> wp{Vec3(scale * U(rng), scale * U(rng), 2.0 + U(rng))};
+    for (int i = 1; i < points; ++i) wp.push_back(wp.back() + Vec3(scale * U(rng), scale * U(rng), U(rng)));
+    CubicSplinePath path;
+    ASSERT_TRUE(CubicSplinePath::fit(wp, &path).ok());
+    for (int q = 0; q < 40; ++q) {
+      Vec3 p = path.position(path.length_m() * 0.5 * (1.0 + U(rng)));
+      p += (q % 4 == 0 ? 0.0 : q % 4 == 1 ? 0.5 : q % 4 == 2 ? 5.0 : 200.0) * Vec3(U(rng), U(rng), U(rng));
+      double s_full = -1.0, s_skip = -2.0;
+      const double full = path.distance_to_path_m(p, &s_full, false);
+      const double skip = path.distance_to_path_m(p, &s_skip, true);
+      ASSERT_EQ(std::memcmp(&full, &skip, sizeof(double)), 0) << trial << " " << q;
+      ASSERT_EQ(std::memcmp(&s_full, &s_skip, sizeof(double)), 0) << trial << " " << q;
+      ASSERT_EQ(path.distance_to_path_m(p), skip);
+    }
+    skipped_some += path.num_segments() > 2;
+  }
+  EXPECT_GT(skipped_some, 30);
 }
 
 TEST(CubicSplinePath, DistanceMatchesBruteForceOnCurvedPath) {

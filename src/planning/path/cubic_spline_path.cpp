@@ -1,6 +1,7 @@
 #include "planning/path/cubic_spline_path.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -188,7 +189,31 @@ double CubicSplinePath::arc_length_m() const {
   return total;
 }
 
-double CubicSplinePath::distance_to_path_m(const Vec3& p, double* s_nearest) const {
+double CubicSplinePath::segment_gap2(size_t k, const Vec3& p) const {
+  // The curve lies in the hull of its Bernstein control points on [0, h]:
+  // b0 = c0, b1 = c0 + c1 h/3, b2 = c0 + 2 c1 h/3 + c2 h^2/3,
+  // b3 = c0 + c1 h + c2 h^2 + c3 h^3.
+  const std::array<Vec3, 4>& c = segments_[k].c;
+  const double h = knots_[k + 1] - knots_[k];
+  const std::array<Vec3, 4> b = {c[0], c[0] + c[1] * (h / 3.0), c[0] + c[1] * (2.0 * h / 3.0) + c[2] * (h * h / 3.0),
+                                 c[0] + c[1] * h + c[2] * (h * h) + c[3] * (h * h * h)};
+  Vec3 lo = b[0], hi = b[0];
+  for (const Vec3& q : b) {
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  // Rounding of the control points and of the samples' positions: far
+  // below 1e-9 of the magnitudes.
+  const double slack = 1e-9 * (1.0 + std::max({p.cwiseAbs().maxCoeff(), lo.cwiseAbs().maxCoeff(), hi.cwiseAbs().maxCoeff()}));
+  double g2 = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double g = std::max({0.0, lo[a] - p[a], p[a] - hi[a]}) - slack;
+    if (g > 0.0) g2 += g * g;
+  }
+  return g2;
+}
+
+double CubicSplinePath::distance_to_path_m(const Vec3& p, double* s_nearest, bool skip_far_segments) const {
   if (segments_.empty()) {
     if (s_nearest) *s_nearest = 0.0;
     return points_.empty() ? std::numeric_limits<double>::infinity() : (p - points_.front()).norm();
@@ -237,16 +262,42 @@ double CubicSplinePath::distance_to_path_m(const Vec3& p, double* s_nearest) con
     consider(s);
   };
 
-  for (size_t k = 0; k < segments_.size(); ++k) {
+  // Segment k's samples: s_j for j = 0..n (the last one its end knot).
+  auto samples = [&](size_t k) { return std::clamp(static_cast<int>(std::ceil((knots_[k + 1] - knots_[k]) / 0.25)), 16, 400); };
+  auto sample = [&](size_t k, int j, int n) {
     const double a = knots_[k];
-    const double h = knots_[k + 1] - a;
-    const int n = std::clamp(static_cast<int>(std::ceil(h / 0.25)), 16, 400);
-    const double step = h / n;
-    double prev_s = a;
-    double prev_g = g_of(a, nullptr);
-    consider(a);
+    return (j == n) ? knots_[k + 1] : a + j * ((knots_[k + 1] - a) / n);
+  };
+  // A segment whose box is farther than some sample already is cannot hold
+  // the nearest candidate: skipping it leaves the result as it is, bit for
+  // bit. The bound: the smallest squared distance over the samples of the
+  // segment with the nearest box (candidates themselves, so the final best
+  // is at most that).
+  const size_t m = segments_.size();
+  double bound = std::numeric_limits<double>::infinity();
+  const bool skip = skip_far_segments && m > 1;
+  if (skip) {
+    size_t k_near = 0;
+    double gap_near = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < m; ++k) {
+      const double g2 = segment_gap2(k, p);
+      if (g2 < gap_near) {
+        gap_near = g2;
+        k_near = k;
+      }
+    }
+    const int n = samples(k_near);
+    for (int j = 0; j <= n; ++j) bound = std::min(bound, (position(sample(k_near, j, n)) - p).squaredNorm());
+  }
+
+  for (size_t k = 0; k < m; ++k) {
+    if (skip && segment_gap2(k, p) > bound) continue;
+    const int n = samples(k);
+    double prev_s = knots_[k];
+    double prev_g = g_of(prev_s, nullptr);
+    consider(prev_s);
     for (int j = 1; j <= n; ++j) {
-      const double s = (j == n) ? knots_[k + 1] : a + j * step;
+      const double s = sample(k, j, n);
       const double g = g_of(s, nullptr);
       consider(s);
       if (prev_g <= 0.0 && g >= 0.0) refine(prev_s, s);  // local minimum inside [prev_s, s]

@@ -50,7 +50,14 @@ class CubicSplinePath {
   // Euclidean distance from p to the nearest point of the curve: dense
   // sampling of every segment, then a safeguarded Newton refinement of each
   // sampled local minimum (accurate to ~1e-9 m). `s_nearest` optional.
-  double distance_to_path_m(const Vec3& p, double* s_nearest = nullptr) const;
+  double distance_to_path_m(const Vec3& p, double* s_nearest = nullptr) const {
+    return distance_to_path_m(p, s_nearest, true);
+  }
+  // The same search; with skip_far_segments (the default above) the
+  // segments whose control-point box is farther than a sample of the
+  // nearest-box segment are not sampled. Both give the same result, bit for
+  // bit (the skipped samples could not win).
+  double distance_to_path_m(const Vec3& p, double* s_nearest, bool skip_far_segments) const;
 
   const std::vector<double>& knots_m() const { return knots_; }
   const std::vector<Vec3>& points_m() const { return points_; }  // deduplicated
@@ -64,6 +71,9 @@ class CubicSplinePath {
   };
 
   int segment_index(double s) const;  // s already clamped
+  // A lower bound on the squared distance from p to segment k (its
+  // control-point box, less a rounding slack) [m^2].
+  double segment_gap2(size_t k, const Vec3& p) const;
   static Status fit_impl(const std::vector<Vec3>& points_W_m, const Vec3* start_tangent, CubicSplinePath* out);
 
   std::vector<Vec3> points_;
