@@ -106,15 +106,19 @@ TEST(BackendAgreement, EmbreeChannelPacketsGiveTheSingleRayHitsBitForBit) {
     EmbreeRayCaster columns(g, EmbreeRayCaster::Mode::kPacket16);  // no layout: 16 consecutive rays
     for (const Pose& ps : poses()) {
       const Mat3 R = testing::pose(ps.p, ps.yaw, ps.pitch, ps.roll).linear();
-      RayHits a, b, c;
+      RayHits a, b, c, d;
       single.cast(ps.p, R, pattern.directions_S(), 100.0, &a);
       channels.cast(ps.p, R, pattern.directions_S(), 100.0, &b);
       columns.cast(ps.p, R, pattern.directions_S(), 100.0, &c);
+      channels.cast_scan(ps.p, R, pattern, 100.0, &d);  // the pattern's blocked directions
       ASSERT_EQ(a.range_m.size(), b.range_m.size());
+      ASSERT_EQ(a.range_m.size(), d.range_m.size());
       for (size_t i = 0; i < a.range_m.size(); ++i) {
         ASSERT_EQ(a.object[i], b.object[i]) << "ray " << i;
+        ASSERT_EQ(a.object[i], d.object[i]) << "ray " << i;
         ASSERT_EQ(std::memcmp(&a.range_m[i], &b.range_m[i], sizeof(float)), 0) << "ray " << i;
         ASSERT_EQ(std::memcmp(&a.range_m[i], &c.range_m[i], sizeof(float)), 0) << "ray " << i;
+        ASSERT_EQ(std::memcmp(&a.range_m[i], &d.range_m[i], sizeof(float)), 0) << "ray " << i;
       }
     }
     // Directions that are not whole columns fall back to consecutive packets.

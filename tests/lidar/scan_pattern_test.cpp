@@ -113,5 +113,38 @@ TEST(ScanPattern, FactorTablesRebuildEveryDirectionBitForBit) {
   }
 }
 
+// The blocked float directions are directions_S_f() reordered, block by
+// block and channel by channel, for the whole blocks of 16 columns only
+// (the VLP-16's 1800 columns: 112 blocks, the last 8 columns left out; a
+// partial FOV of 272 columns: 17 blocks, none left out).
+TEST(ScanPattern, BlockedDirectionsAreTheFloatDirectionsChannelByChannel) {
+  LidarConfig partial;
+  partial.channels = 7;
+  partial.fov_v_deg = 21.0;
+  partial.fov_h_deg = 95.0;
+  partial.azimuth_step_deg = 0.35;
+  for (const LidarConfig& c : {LidarConfig{}, partial}) {
+    const ScanPattern p(c);
+    const size_t per = static_cast<size_t>(p.channels()), blocks = static_cast<size_t>(p.columns()) / 16;
+    const DirectionsF& f = p.directions_S_f();
+    const DirectionsF& b = p.directions_S_f_blocked();
+    ASSERT_EQ(b.x.size(), blocks * 16 * per);
+    ASSERT_EQ(b.y.size(), b.x.size());
+    ASSERT_EQ(b.z.size(), b.x.size());
+    for (size_t blk = 0; blk < blocks; ++blk) {
+      for (size_t ch = 0; ch < per; ++ch) {
+        for (size_t k = 0; k < 16; ++k) {
+          const size_t at = (blk * per + ch) * 16 + k, ray = (blk * 16 + k) * per + ch;
+          ASSERT_EQ(b.x[at], f.x[ray]) << at;
+          ASSERT_EQ(b.y[at], f.y[ray]) << at;
+          ASSERT_EQ(b.z[at], f.z[ray]) << at;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(ScanPattern(LidarConfig{}).directions_S_f_blocked().x.size(), 112u * 16u * 16u);
+  EXPECT_EQ(ScanPattern(partial).directions_S_f_blocked().x.size(), 17u * 16u * 7u);
+}
+
 }  // namespace
 }  // namespace apfsim::sim

@@ -291,6 +291,7 @@ struct CastJob {
   size_t rays_per_column = 1;             // set_layout: kPacket16 groups columns
   const RaySoA* rays = nullptr;           // kSingle, kStream: directions and tfar per ray
   const DirectionsF* dirs_S = nullptr;    // kPacket16: sensor-frame directions
+  const DirectionsF* dirs_blocked = nullptr;  // kPacket16: the same by ScanPattern's blocks, or null
   embree_rays::RayFrame frame{};          // kPacket16: what prepare_ray needs
   // kPacket16: the packets that surely miss a layer's box skip that layer
   // (null: the origin is inside the box, every packet is cast).
@@ -355,16 +356,17 @@ struct LaneHits {
   }
 };
 
-// Lane k holds ray ray_of(k) (k < cnt), prepared here as prepare would;
-// the other lanes are off. The fields init_packet set are left as they are
-// (a cast only writes tfar and hit). kFull: cnt is 16 (no lane is off).
-template <bool kFull, class RayOf>
-void fill_packet(const CastJob& job, size_t cnt, RayOf ray_of, int* valid, RTCRayHit16* p, LaneHits* lanes) {
-  const DirectionsF& d = *job.dirs_S;
+// Lane k (k < cnt) holds the direction d[dir_of(k)], prepared here as
+// prepare would; the other lanes are off. The fields init_packet set are
+// left as they are (a cast only writes tfar and hit). kFull: cnt is 16 (no
+// lane is off).
+template <bool kFull, class DirOf>
+void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir_of, int* valid, RTCRayHit16* p,
+                 LaneHits* lanes) {
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t k = 0; k < 16; ++k) {
     const bool on = kFull || k < cnt;
-    const size_t i = on ? ray_of(k) : 0;
+    const size_t i = on ? dir_of(k) : 0;
     const embree_rays::PreparedRay r = embree_rays::prepare_ray(job.frame, d.x[i], d.y[i], d.z[i]);
     valid[k] = on ? -1 : 0;
     p->ray.dir_x[k] = on ? r.dx : 1.0f;
@@ -394,11 +396,21 @@ bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt)
 // ray's range and object written once. A layer whose box no lane can reach
 // is not cast against: Embree would find nothing there, and leave the
 // packet as it is.
-template <bool kFull = false, class RayOf>
+// No directions of its own: the packet takes the rays' (d is null).
+struct RaysOwnDirections {
+  size_t operator()(size_t) const { return 0; }
+};
+
+// The directions are d[dir_of(k)], or the rays' own where d is null.
+template <bool kFull = false, class RayOf, class DirOf = RaysOwnDirections>
 void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
-                RTCRayHit16* p, int* valid) {
+                RTCRayHit16* p, int* valid, const DirectionsF* d = nullptr, DirOf dir_of = DirOf()) {
   LaneHits lanes;
-  fill_packet<kFull>(*job, cnt, ray_of, valid, p, &lanes);
+  if (d != nullptr) {
+    fill_packet<kFull>(*job, *d, cnt, dir_of, valid, p, &lanes);
+  } else {
+    fill_packet<kFull>(*job, *job->dirs_S, cnt, ray_of, valid, p, &lanes);
+  }
   if (may_meet(job->fixed_cull, *p, cnt)) {
     rtcIntersect16(valid, fixed.scene, &job->ctx, p);
     lanes.record(fixed, *p, cnt);
@@ -479,12 +491,21 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
     // than the 16 elevations of one column, which fan out over 30 deg).
     const size_t columns = n / per_column;
     size_t c0 = 0;
-    // Whole blocks of 16 columns: lane k is ray first + k * per_column, read
-    // and written at that fixed stride (no index array, every lane lit).
+    // Whole blocks of 16 columns: lane k is ray first + k * per_column,
+    // written at that fixed stride (no index array, every lane lit), its
+    // direction read from the pattern's blocks where given (16 in a row).
+    static_assert(ScanPattern::kBlockColumns == 16, "a block is a packet's 16 columns");
+    const DirectionsF* blocked = job->dirs_blocked;
     for (; c0 + 16 <= columns; c0 += 16) {
       for (size_t ch = 0; ch < per_column; ++ch) {
         const size_t first = c0 * per_column + ch;
-        cast_lanes<true>(fixed, with_moving, job, 16, [=](size_t k) { return first + k * per_column; }, &p, valid);
+        auto ray_of = [=](size_t k) { return first + k * per_column; };
+        if (blocked != nullptr) {
+          const size_t base = (c0 / 16 * per_column + ch) * 16;
+          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, &p, valid, blocked, [=](size_t k) { return base + k; });
+        } else {
+          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, &p, valid);
+        }
       }
     }
     for (; c0 < columns; c0 += 16) {
@@ -511,11 +532,14 @@ void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::
 
 void EmbreeRayCaster::cast_scan(const Vec3& origin_W_m, const Mat3& R_WS, const ScanPattern& pattern,
                                 double range_max_m, RayHits* out) {
-  cast_floats(origin_W_m, R_WS, pattern.directions_S_f(), range_max_m, out);
+  // The pattern's blocks are laid out for packets of its own channels.
+  const bool blocks = mode_ == Mode::kPacket16 && rays_per_column_ == pattern.channels();
+  cast_floats(origin_W_m, R_WS, pattern.directions_S_f(), range_max_m, out,
+              blocks ? &pattern.directions_S_f_blocked() : nullptr);
 }
 
 void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, const DirectionsF& dirs_S,
-                                  double range_max_m, RayHits* out) {
+                                  double range_max_m, RayHits* out, const DirectionsF* dirs_blocked) {
   CastJob job;
   job.n = dirs_S.x.size();
   const Vec3& o = impl_->origin_W_m;
@@ -530,6 +554,7 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
     // Each packet prepares its own rays (prepare_ray): no pass over every
     // ray before the cast, and each ray's hit written once.
     job.dirs_S = &dirs_S;
+    job.dirs_blocked = dirs_blocked;
     job.frame = embree_rays::ray_frame(R_f, job.ox, job.oy, job.oz, job.tfar, impl_->ground);
     const float origin[3] = {job.ox, job.oy, job.oz};
     job.fixed_box = embree_rays::cull_box(impl_->fixed.bounds_lo, impl_->fixed.bounds_hi, origin, job.tfar);

@@ -80,8 +80,10 @@ class EmbreeRayCaster final : public RayCaster {
 
  private:
   struct Impl;
+  // dirs_blocked: dirs_S by ScanPattern's blocks (directions_S_f_blocked),
+  // for packets of rays_per_column_ channels; null to read dirs_S itself.
   void cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, const DirectionsF& dirs_S, double range_max_m,
-                   RayHits* out);
+                   RayHits* out, const DirectionsF* dirs_blocked = nullptr);
   std::unique_ptr<Impl> impl_;
   Mode mode_;
   int rays_per_column_ = 1;

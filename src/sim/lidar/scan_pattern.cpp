@@ -66,6 +66,19 @@ ScanPattern::ScanPattern(const LidarConfig& c) {
     }
   }
   directions_S_f_ = to_float(directions_S_);
+  // The same floats in blocks of kBlockColumns columns, channel by channel.
+  const size_t per = static_cast<size_t>(channels_), blocks = static_cast<size_t>(columns_) / kBlockColumns;
+  for (std::vector<float>* v : {&blocked_f_.x, &blocked_f_.y, &blocked_f_.z}) v->resize(blocks * kBlockColumns * per);
+  for (size_t b = 0; b < blocks; ++b) {
+    for (size_t ch = 0; ch < per; ++ch) {
+      for (size_t k = 0; k < kBlockColumns; ++k) {
+        const size_t to = (b * per + ch) * kBlockColumns + k, from = (b * kBlockColumns + k) * per + ch;
+        blocked_f_.x[to] = directions_S_f_.x[from];
+        blocked_f_.y[to] = directions_S_f_.y[from];
+        blocked_f_.z[to] = directions_S_f_.z[from];
+      }
+    }
+  }
 }
 
 DirectionsF to_float(const std::vector<Vec3>& dirs) {

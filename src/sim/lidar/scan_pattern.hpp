@@ -56,6 +56,13 @@ class ScanPattern {
   // Unit directions in the sensor frame, indexed by ray.
   const std::vector<Vec3>& directions_S() const { return directions_S_; }
   const DirectionsF& directions_S_f() const { return directions_S_f_; }
+  // directions_S_f() in blocks of kBlockColumns consecutive columns, channel
+  // by channel: entry (b * channels + ch) * kBlockColumns + k is ray
+  // (b * kBlockColumns + k) * channels + ch, for the whole blocks only
+  // (columns / kBlockColumns of them). What a caster that takes one channel
+  // over kBlockColumns columns at a time reads contiguously.
+  static constexpr size_t kBlockColumns = 16;
+  const DirectionsF& directions_S_f_blocked() const { return blocked_f_; }
   // The factors of every direction: directions_S()[col * channels + ch] is
   // direction_S(cos_el[ch], sin_el[ch], cos_az[col], sin_az[col]) (angles
   // in rad), for a caller that rebuilds directions from 4 small tables
@@ -76,6 +83,7 @@ class ScanPattern {
   std::vector<double> cos_el_, sin_el_, cos_az_, sin_az_;
   std::vector<Vec3> directions_S_;
   DirectionsF directions_S_f_;
+  DirectionsF blocked_f_;
 };
 
 // float(d[i][k]) of every direction.
