@@ -76,6 +76,40 @@ struct ReturnWriter {
 #endif
 };
 
+// The rays i < n with a return (a hit, its range in (0, range_max]) into
+// ret, in ray order; returns their count. ret has room for n + 3: every
+// step writes whole, the count advances by the rays kept. With SSE2, four
+// rays a step: the tests as in_range makes them (the range in double), and
+// the kept lanes' indices from a table of the 16 masks.
+size_t returns_without_noise(const float* range, const int* object, size_t n, double range_max, std::uint32_t* ret) {
+  size_t kept = 0, i = 0;
+#if defined(__SSE2__)
+  alignas(16) static constexpr std::int32_t kLanes[16][4] = {
+      {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0}, {1, 2, 0, 0}, {0, 1, 2, 0},
+      {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0}, {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
+  static constexpr int kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+  const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd(range_max);
+  const __m128i no_hit = _mm_set1_epi32(kNoHit);
+  for (; i + 4 <= n; i += 4) {
+    const __m128 r = _mm_loadu_ps(range + i);
+    const __m128d lo = _mm_cvtps_pd(r), hi = _mm_cvtps_pd(_mm_movehl_ps(r, r));
+    const int in = _mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(lo, zero), _mm_cmple_pd(lo, top))) |
+                   (_mm_movemask_pd(_mm_and_pd(_mm_cmpgt_pd(hi, zero), _mm_cmple_pd(hi, top))) << 2);
+    const __m128i o = _mm_loadu_si128(reinterpret_cast<const __m128i*>(object + i));
+    const int hit = ~_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(o, no_hit))) & 0xF;
+    const int m = in & hit;
+    const __m128i idx = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(i)), _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[m])));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(ret + kept), idx);
+    kept += static_cast<size_t>(kCount[m]);
+  }
+#endif
+  for (; i < n; ++i) {
+    ret[kept] = static_cast<std::uint32_t>(i);
+    kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
+  }
+  return kept;
+}
+
 }  // namespace
 
 Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
@@ -99,7 +133,7 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   // branch-free: every ray is written and the count advances by the test
   // (one spare slot). With noise, a draw for every ray that hit, in ray
   // order, and the noisy range kept beside the ray.
-  returns_.resize(n + 1);
+  returns_.resize(n + 4);
   std::uint32_t* ret = returns_.data();
   const float* range = hits_.range_m.data();
   const int* object = hits_.object.data();
@@ -115,10 +149,7 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
       ret[kept++] = static_cast<std::uint32_t>(i);
     }
   } else {
-    for (size_t i = 0; i < n; ++i) {
-      ret[kept] = static_cast<std::uint32_t>(i);
-      kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
-    }
+    kept = returns_without_noise(range, object, n, range_max, ret);
   }
 
   // Pass 2: the points. A ray's direction is rebuilt from the pattern's
