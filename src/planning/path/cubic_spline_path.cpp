@@ -213,6 +213,31 @@ double CubicSplinePath::segment_gap2(size_t k, const Vec3& p) const {
   return g2;
 }
 
+int CubicSplinePath::samples(size_t k) const {
+  return std::clamp(static_cast<int>(std::ceil((knots_[k + 1] - knots_[k]) / 0.25)), 16, 400);
+}
+
+double CubicSplinePath::sample(size_t k, int j, int n) const {
+  const double a = knots_[k];
+  return (j == n) ? knots_[k + 1] : a + j * ((knots_[k + 1] - a) / n);
+}
+
+double CubicSplinePath::nearest_box_sample_d2(const Vec3& p) const {
+  size_t k_near = 0;
+  double gap_near = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < segments_.size(); ++k) {
+    const double g2 = segment_gap2(k, p);
+    if (g2 < gap_near) {
+      gap_near = g2;
+      k_near = k;
+    }
+  }
+  double bound = std::numeric_limits<double>::infinity();
+  const int n = samples(k_near);
+  for (int j = 0; j <= n; ++j) bound = std::min(bound, (position(sample(k_near, j, n)) - p).squaredNorm());
+  return bound;
+}
+
 double CubicSplinePath::distance_to_path_m(const Vec3& p, double* s_nearest, bool skip_far_segments) const {
   if (segments_.empty()) {
     if (s_nearest) *s_nearest = 0.0;
@@ -262,34 +287,12 @@ double CubicSplinePath::distance_to_path_m(const Vec3& p, double* s_nearest, boo
     consider(s);
   };
 
-  // Segment k's samples: s_j for j = 0..n (the last one its end knot).
-  auto samples = [&](size_t k) { return std::clamp(static_cast<int>(std::ceil((knots_[k + 1] - knots_[k]) / 0.25)), 16, 400); };
-  auto sample = [&](size_t k, int j, int n) {
-    const double a = knots_[k];
-    return (j == n) ? knots_[k + 1] : a + j * ((knots_[k + 1] - a) / n);
-  };
-  // A segment whose box is farther than some sample already is cannot hold
+  // A segment whose box is farther than a sample already seen cannot hold
   // the nearest candidate: skipping it leaves the result as it is, bit for
-  // bit. The bound: the smallest squared distance over the samples of the
-  // segment with the nearest box (candidates themselves, so the final best
-  // is at most that).
+  // bit (the samples are candidates, so the final best is at most the bound).
   const size_t m = segments_.size();
-  double bound = std::numeric_limits<double>::infinity();
   const bool skip = skip_far_segments && m > 1;
-  if (skip) {
-    size_t k_near = 0;
-    double gap_near = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < m; ++k) {
-      const double g2 = segment_gap2(k, p);
-      if (g2 < gap_near) {
-        gap_near = g2;
-        k_near = k;
-      }
-    }
-    const int n = samples(k_near);
-    for (int j = 0; j <= n; ++j) bound = std::min(bound, (position(sample(k_near, j, n)) - p).squaredNorm());
-  }
-
+  const double bound = skip ? nearest_box_sample_d2(p) : std::numeric_limits<double>::infinity();
   for (size_t k = 0; k < m; ++k) {
     if (skip && segment_gap2(k, p) > bound) continue;
     const int n = samples(k);

@@ -74,6 +74,14 @@ class CubicSplinePath {
   // A lower bound on the squared distance from p to segment k (its
   // control-point box, less a rounding slack) [m^2].
   double segment_gap2(size_t k, const Vec3& p) const;
+  // distance_to_path_m's samples of segment k: s_j, j = 0..samples(k) (the
+  // last one its end knot).
+  int samples(size_t k) const;
+  double sample(size_t k, int j, int n) const;
+  // The smallest squared distance from p over the samples of the segment
+  // whose box is nearest [m^2]: no candidate of a segment whose box is
+  // farther can win (distance_to_path_m skips it).
+  double nearest_box_sample_d2(const Vec3& p) const;
   static Status fit_impl(const std::vector<Vec3>& points_W_m, const Vec3* start_tangent, CubicSplinePath* out);
 
   std::vector<Vec3> points_;
