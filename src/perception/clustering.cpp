@@ -269,13 +269,13 @@ bool cell_bounds(const std::array<float, 12>& lo_l, const std::array<float, 12>&
 }
 
 // The cell ids 0..keys.size()-1 in increasing order of their keys
-// (distinct, each below `bound`): an LSD radix sort, one pass per byte
-// that `bound - 1` has.
-std::vector<std::uint32_t> ids_by_key(const std::vector<std::uint64_t>& keys, std::uint64_t bound) {
+// (distinct): an LSD radix sort, one pass per byte the largest key has.
+std::vector<std::uint32_t> ids_by_key(const std::vector<std::uint64_t>& keys) {
   const size_t cells = keys.size();
   std::vector<std::uint32_t> order(cells), other(cells);
   std::iota(order.begin(), order.end(), 0u);
-  for (int shift = 0; shift < 64 && (shift == 0 || ((bound - 1) >> shift) != 0); shift += 8) {
+  const std::uint64_t largest = keys.empty() ? 0 : *std::max_element(keys.begin(), keys.end());
+  for (int shift = 0; shift < 64 && (shift == 0 || (largest >> shift) != 0); shift += 8) {
     std::array<std::uint32_t, 257> at{};
     for (std::uint32_t id : order) ++at[((keys[id] >> shift) & 0xFF) + 1];
     for (size_t b = 1; b < at.size(); ++b) at[b] += at[b - 1];
@@ -339,7 +339,7 @@ bool build_grid(const std::vector<Eigen::Vector3f>& points, double inv_cell, int
   const size_t cells = key_of_id.size();
 
   // Cells in key order: rank_of_id.
-  const std::vector<std::uint32_t> by_key = ids_by_key(key_of_id, static_cast<std::uint64_t>(total));
+  const std::vector<std::uint32_t> by_key = ids_by_key(key_of_id);
   std::vector<std::uint32_t> rank_of_id(cells);
   g->cell_key.resize(cells);
   g->start.resize(cells + 1);

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
+#include <string>
 
 namespace apfsim::perception {
 namespace {
@@ -144,6 +146,28 @@ TEST_F(ClusteringOracle, LatticesAcrossTheOriginWithPointsOnCellBoundaries) {
       }
     }
     expect_same_partition(c, tol, 1, 1000000, "lattice across the origin, seed " + std::to_string(seed));
+  }
+}
+
+// Blobs 580 km apart in x and y, at heights 0, 34.6 km and 52 km: the
+// fast grid's keys take 57 bits, and the two upper layers' keys differ in
+// their top byte the other way round from their lower seven (a radix sort
+// that stopped a byte short would interleave them and the cell walk would
+// miss neighbours). The partition is still PCL's.
+TEST_F(ClusteringOracle, GridsWhoseKeysFillEightBytes) {
+  std::mt19937_64 rng(62);
+  std::normal_distribution<double> N(0.0, 0.8);
+  for (int trial = 0; trial < 4; ++trial) {
+    Cloud c;
+    for (double z : {0.0, 3.46e4, 5.2e4}) {
+      for (int corner = 0; corner < 4; ++corner) {
+        const Vec3 centre((corner & 1) ? 2.9e5 : -2.9e5, (corner & 2) ? 2.9e5 : -2.9e5, z);
+        for (int i = 0; i < 40 + 10 * trial; ++i) c.emplace_back((centre + Vec3(N(rng), N(rng), N(rng))).cast<float>());
+      }
+    }
+    std::shuffle(c.begin(), c.end(), rng);
+    expect_same_partition(c, 1.0, 1, 1000000, "eight-byte keys, trial " + std::to_string(trial));
+    expect_same_partition(c, 0.7, 3, 1000000, "eight-byte keys, tol 0.7, trial " + std::to_string(trial));
   }
 }
 
