@@ -82,14 +82,21 @@ TEST(ScanPattern, InvalidConfigsAreRejected) {
   EXPECT_TRUE(validate(LidarConfig{}).ok());
 }
 
+// A pattern unlike the VLP-16's: 7 channels over 21 deg, 272 columns over
+// 95 deg.
+LidarConfig seven_channels_over_95_deg() {
+  LidarConfig c;
+  c.channels = 7;
+  c.fov_v_deg = 21.0;
+  c.fov_h_deg = 95.0;
+  c.azimuth_step_deg = 0.35;
+  return c;
+}
+
 // Lidar::scan rebuilds each direction from the four factor tables: they
 // must give directions_S() bit for bit, and be the cos/sin of the angles.
 TEST(ScanPattern, FactorTablesRebuildEveryDirectionBitForBit) {
-  LidarConfig partial;
-  partial.channels = 7;
-  partial.fov_v_deg = 21.0;
-  partial.fov_h_deg = 95.0;
-  partial.azimuth_step_deg = 0.35;
+  const LidarConfig partial = seven_channels_over_95_deg();
   for (const LidarConfig& c : {LidarConfig{}, partial}) {
     const ScanPattern p(c);
     ASSERT_EQ(p.cos_elevation().size(), static_cast<size_t>(p.channels()));
@@ -118,11 +125,7 @@ TEST(ScanPattern, FactorTablesRebuildEveryDirectionBitForBit) {
 // (the VLP-16's 1800 columns: 112 blocks, the last 8 columns left out; a
 // partial FOV of 272 columns: 17 blocks, none left out).
 TEST(ScanPattern, BlockedDirectionsAreTheFloatDirectionsChannelByChannel) {
-  LidarConfig partial;
-  partial.channels = 7;
-  partial.fov_v_deg = 21.0;
-  partial.fov_h_deg = 95.0;
-  partial.azimuth_step_deg = 0.35;
+  const LidarConfig partial = seven_channels_over_95_deg();
   for (const LidarConfig& c : {LidarConfig{}, partial}) {
     const ScanPattern p(c);
     const size_t per = static_cast<size_t>(p.channels()), blocks = static_cast<size_t>(p.columns()) / 16;
