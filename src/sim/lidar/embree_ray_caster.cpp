@@ -64,11 +64,8 @@ struct EmbreeLayer {
   void read_bounds() {
     RTCBounds b;
     rtcGetSceneBounds(scene, &b);
-    const float lo[3] = {b.lower_x, b.lower_y, b.lower_z}, hi[3] = {b.upper_x, b.upper_y, b.upper_z};
-    for (int a = 0; a < 3; ++a) {
-      bounds_lo[a] = lo[a];
-      bounds_hi[a] = hi[a];
-    }
+    bounds_lo[0] = b.lower_x, bounds_lo[1] = b.lower_y, bounds_lo[2] = b.lower_z;
+    bounds_hi[0] = b.upper_x, bounds_hi[1] = b.upper_y, bounds_hi[2] = b.upper_z;
   }
   int object(unsigned geom, unsigned prim) const {
     return geom == analytic_geom ? analytic[prim].object : object_of_geom[geom];
@@ -396,21 +393,12 @@ bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt)
 // ray's range and object written once. A layer whose box no lane can reach
 // is not cast against: Embree would find nothing there, and leave the
 // packet as it is.
-// No directions of its own: the packet takes the rays' (d is null).
-struct RaysOwnDirections {
-  size_t operator()(size_t) const { return 0; }
-};
-
-// The directions are d[dir_of(k)], or the rays' own where d is null.
-template <bool kFull = false, class RayOf, class DirOf = RaysOwnDirections>
+// Lane k's direction is d[dir_of(k)].
+template <bool kFull = false, class RayOf, class DirOf>
 void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
-                RTCRayHit16* p, int* valid, const DirectionsF* d = nullptr, DirOf dir_of = DirOf()) {
+                const DirectionsF& d, DirOf dir_of, RTCRayHit16* p, int* valid) {
   LaneHits lanes;
-  if (d != nullptr) {
-    fill_packet<kFull>(*job, *d, cnt, dir_of, valid, p, &lanes);
-  } else {
-    fill_packet<kFull>(*job, *job->dirs_S, cnt, ray_of, valid, p, &lanes);
-  }
+  fill_packet<kFull>(*job, d, cnt, dir_of, valid, p, &lanes);
   if (may_meet(job->fixed_cull, *p, cnt)) {
     rtcIntersect16(valid, fixed.scene, &job->ctx, p);
     lanes.record(fixed, *p, cnt);
@@ -502,9 +490,9 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
         auto ray_of = [=](size_t k) { return first + k * per_column; };
         if (blocked != nullptr) {
           const size_t base = (c0 / 16 * per_column + ch) * 16;
-          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, &p, valid, blocked, [=](size_t k) { return base + k; });
+          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, *blocked, [=](size_t k) { return base + k; }, &p, valid);
         } else {
-          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, &p, valid);
+          cast_lanes<true>(fixed, with_moving, job, 16, ray_of, *job->dirs_S, ray_of, &p, valid);
         }
       }
     }
@@ -512,7 +500,7 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
       const size_t cnt = std::min<size_t>(16, columns - c0);
       for (size_t ch = 0; ch < per_column; ++ch) {
         for (size_t k = 0; k < cnt; ++k) idx[k] = (c0 + k) * per_column + ch;
-        cast_lanes(fixed, with_moving, job, cnt, listed, &p, valid);
+        cast_lanes(fixed, with_moving, job, cnt, listed, *job->dirs_S, listed, &p, valid);
       }
     }
     return;
@@ -520,7 +508,7 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
   for (size_t base = 0; base < n; base += 16) {
     const size_t cnt = std::min<size_t>(16, n - base);
     for (size_t k = 0; k < cnt; ++k) idx[k] = base + k;
-    cast_lanes(fixed, with_moving, job, cnt, listed, &p, valid);
+    cast_lanes(fixed, with_moving, job, cnt, listed, *job->dirs_S, listed, &p, valid);
   }
 }
 
@@ -557,12 +545,13 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
     job.dirs_blocked = dirs_blocked;
     job.frame = embree_rays::ray_frame(R_f, job.ox, job.oy, job.oz, job.tfar, impl_->ground);
     const float origin[3] = {job.ox, job.oy, job.oz};
-    job.fixed_box = embree_rays::cull_box(impl_->fixed.bounds_lo, impl_->fixed.bounds_hi, origin, job.tfar);
-    if (!job.fixed_box.contains(job.ox, job.oy, job.oz)) job.fixed_cull = &job.fixed_box;
-    if (impl_->moving.scene != nullptr) {
-      job.moving_box = embree_rays::cull_box(impl_->moving.bounds_lo, impl_->moving.bounds_hi, origin, job.tfar);
-      if (!job.moving_box.contains(job.ox, job.oy, job.oz)) job.moving_cull = &job.moving_box;
-    }
+    // A layer's box, and the packets tested against it only from outside.
+    auto cull = [&](const EmbreeLayer& layer, embree_rays::CullBox* box) -> const embree_rays::CullBox* {
+      *box = embree_rays::cull_box(layer.bounds_lo, layer.bounds_hi, origin, job.tfar);
+      return box->contains(job.ox, job.oy, job.oz) ? nullptr : box;
+    };
+    job.fixed_cull = cull(impl_->fixed, &job.fixed_box);
+    if (impl_->moving.scene != nullptr) job.moving_cull = cull(impl_->moving, &job.moving_box);
     out->range_m.resize(job.n);
     out->object.resize(job.n);
   } else {
