@@ -87,7 +87,6 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
   alignas(16) static constexpr std::int32_t kLanes[16][4] = {
       {0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}, {0, 1, 0, 0}, {2, 0, 0, 0}, {0, 2, 0, 0}, {1, 2, 0, 0}, {0, 1, 2, 0},
       {3, 0, 0, 0}, {0, 3, 0, 0}, {1, 3, 0, 0}, {0, 1, 3, 0}, {2, 3, 0, 0}, {0, 2, 3, 0}, {1, 2, 3, 0}, {0, 1, 2, 3}};
-  static constexpr int kCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
   const __m128d zero = _mm_setzero_pd(), top = _mm_set1_pd(range_max);
   const __m128i no_hit = _mm_set1_epi32(kNoHit);
   for (; i + 4 <= n; i += 4) {
@@ -100,7 +99,7 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
     const int m = in & hit;
     const __m128i idx = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(i)), _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[m])));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(ret + kept), idx);
-    kept += static_cast<size_t>(kCount[m]);
+    kept += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(m)));
   }
 #endif
   for (; i < n; ++i) {
