@@ -29,6 +29,11 @@ if(APFSIM_PYTHON)
 endif()
 
 set(APFSIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+# No fused multiply-add contraction anywhere: the functions built for
+# several CPUs (target_clones, e.g. the LiDAR's packet fill) must give the
+# baseline x86-64 build's results bit for bit, and AVX-512F carries its own
+# FMA instructions.
+add_compile_options(-ffp-contract=off)
 if(APFSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -168,6 +168,51 @@ TEST(BackendAgreement, EmbreePacketsFromOutsideTheWorldSkipOnlyWhatCannotBeHit) 
   }
 }
 
+// The packet mode's own arithmetic (each packet's rays, the ground cut, the
+// lanes' hits) is built for every vector level (core/simd.hpp): at each
+// level this CPU runs, every scan is the baseline's bit for bit, from
+// inside the worlds and from outside (the culled packets), by whole blocks
+// and by consecutive rays. Without -ffp-contract=off, AVX-512F fuses the
+// ground point's multiply and add and this fails.
+TEST(BackendAgreement, EmbreePacketsAtEveryVectorLevelGiveTheBaselineHitsBitForBit) {
+  if (simd_supported() == SimdLevel::kBaseline) GTEST_SKIP() << "this CPU has no vector level beyond the baseline";
+  const ScanPattern pattern{LidarConfig{}};
+  std::vector<Pose> views = poses();
+  views.push_back({Vec3(80, 5, 3), 3.1, 0.05, 0.0});
+  views.push_back({Vec3(2, 3, 40), 0.3, 1.3, 0.1});
+  const std::vector<Vec3> odd(pattern.directions_S().begin(), pattern.directions_S().begin() + 16 * 40 + 9);
+  for (const WorldGeometry& g : {testing::mixed_world(7), testing::mixed_world(11, 32)}) {
+    EmbreeRayCaster baseline(g, EmbreeRayCaster::Mode::kPacket16);
+    EmbreeRayCaster vector(g, EmbreeRayCaster::Mode::kPacket16);
+    ASSERT_EQ(baseline.set_simd(SimdLevel::kBaseline), SimdLevel::kBaseline);
+    baseline.set_layout(pattern.channels());
+    vector.set_layout(pattern.channels());
+    for (SimdLevel level : {SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+      if (vector.set_simd(level) != level) continue;  // the CPU lacks it
+      long ground = 0;
+      for (const Pose& ps : views) {
+        const Mat3 R = testing::pose(ps.p, ps.yaw, ps.pitch, ps.roll).linear();
+        RayHits a, b, c, d;
+        baseline.cast_scan(ps.p, R, pattern, 100.0, &a);
+        vector.cast_scan(ps.p, R, pattern, 100.0, &b);
+        EXPECT_EQ(baseline.last_cast_skipped(), vector.last_cast_skipped());
+        baseline.cast(ps.p, R, odd, 100.0, &c);
+        vector.cast(ps.p, R, odd, 100.0, &d);
+        EXPECT_EQ(a.object, b.object) << simd_name(level) << " at " << ps.p.transpose();
+        EXPECT_EQ(c.object, d.object) << simd_name(level) << " at " << ps.p.transpose();
+        ASSERT_EQ(a.range_m.size(), b.range_m.size());
+        ASSERT_EQ(c.range_m.size(), d.range_m.size());
+        EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0)
+            << simd_name(level) << " at " << ps.p.transpose();
+        EXPECT_EQ(std::memcmp(c.range_m.data(), d.range_m.data(), c.range_m.size() * sizeof(float)), 0)
+            << simd_name(level) << " at " << ps.p.transpose();
+        ground += std::count(a.object.begin(), a.object.end(), kHitGround);
+      }
+      EXPECT_GT(ground, 10000);
+    }
+  }
+}
+
 TEST(BackendAgreement, BulletsOwnConvexCastIsOnlyApproximate) {
   // Documents why BulletRayCaster defaults to the closed-form narrowphase:
   // Bullet's iterative convex cast on the margin-0 primitives and the 1 km

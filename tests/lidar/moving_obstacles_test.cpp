@@ -166,6 +166,39 @@ TEST(MovingObstacleCasts, EmbreePacketsFromOutsideMatchSingleRaysAtEveryTime) {
   EXPECT_GT(moving_hits, 50);
 }
 
+// Both scenes' packets at every vector level this CPU runs give the
+// baseline's hits bit for bit, from inside and from outside, at every time.
+TEST(MovingObstacleCasts, EmbreePacketsAtEveryVectorLevelGiveTheBaselineHitsAtEveryTime) {
+  if (simd_supported() == SimdLevel::kBaseline) GTEST_SKIP() << "this CPU has no vector level beyond the baseline";
+  const WorldGeometry g = moving_world();
+  const ScanPattern pattern{LidarConfig{}};
+  EmbreeRayCaster baseline(g, EmbreeRayCaster::Mode::kPacket16);
+  EmbreeRayCaster vector(g, EmbreeRayCaster::Mode::kPacket16);
+  baseline.set_simd(SimdLevel::kBaseline);
+  baseline.set_layout(pattern.channels());
+  vector.set_layout(pattern.channels());
+  long moving_hits = 0;
+  for (SimdLevel level : {SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+    if (vector.set_simd(level) != level) continue;
+    for (double t : {0.0, 1.5, 4.0, 7.0, 12.0}) {
+      baseline.set_time(t);
+      vector.set_time(t);
+      for (const Vec3& o : {Vec3(0, 0, 2), Vec3(55, -20, 3)}) {
+        const Mat3 R = pose(o, 2.8, 0.05, -0.03).linear();
+        RayHits a, b;
+        baseline.cast_scan(o, R, pattern, 100.0, &a);
+        vector.cast_scan(o, R, pattern, 100.0, &b);
+        EXPECT_EQ(a.object, b.object) << simd_name(level) << ", t = " << t;
+        ASSERT_EQ(a.range_m.size(), b.range_m.size());
+        EXPECT_EQ(std::memcmp(a.range_m.data(), b.range_m.data(), a.range_m.size() * sizeof(float)), 0)
+            << simd_name(level) << ", t = " << t;
+        for (int obj : a.object) moving_hits += obj >= 12;
+      }
+    }
+  }
+  EXPECT_GT(moving_hits, 50);
+}
+
 TEST(MovingObstacleCasts, StaticWorldIgnoresSetTime) {
   const WorldGeometry g = testing::mixed_world(7, 12);
   ASSERT_FALSE(has_moving_obstacles(g));

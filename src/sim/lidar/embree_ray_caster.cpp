@@ -209,7 +209,7 @@ struct EmbreeRayCaster::Impl {
   // One scan in each mode (defined below).
   void cast_single(CastJob* job);
   void cast_stream(CastJob* job);
-  void cast_packet16(CastJob* job);
+  void cast_packet16(CastJob* job, SimdLevel level);
 
   // Moves the moving obstacles to their pose at t_s and rebuilds (refits) the
   // moving scene: work proportional to the moving geometry only.
@@ -344,7 +344,7 @@ void init_packet(const CastJob& job, RTCRayHit16* p) {
 struct LaneHits {
   float range[16];
   int object[16];
-  void record(const EmbreeLayer& layer, const RTCRayHit16& p, size_t cnt) {
+  APFSIM_INLINE_ALWAYS void record(const EmbreeLayer& layer, const RTCRayHit16& p, size_t cnt) {
     for (size_t k = 0; k < cnt; ++k) {
       if (p.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) continue;
       range[k] = p.ray.tfar[k];
@@ -358,7 +358,7 @@ struct LaneHits {
 // left as they are (a cast only writes tfar and hit). kFull: cnt is 16 (no
 // lane is off).
 template <bool kFull, class DirOf>
-void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir_of, int* valid, RTCRayHit16* p,
+APFSIM_INLINE_ALWAYS void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir_of, int* valid, RTCRayHit16* p,
                  LaneHits* lanes) {
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t k = 0; k < 16; ++k) {
@@ -378,7 +378,7 @@ void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir
 }
 
 // Whether a lane k < cnt of the packet may meet the box (always without one).
-bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt) {
+APFSIM_INLINE_ALWAYS bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt) {
   if (box == nullptr) return true;
   bool any = false;
   for (size_t k = 0; k < cnt; ++k) {
@@ -395,7 +395,7 @@ bool may_meet(const embree_rays::CullBox* box, const RTCRayHit16& p, size_t cnt)
 // packet as it is.
 // Lane k's direction is d[dir_of(k)].
 template <bool kFull = false, class RayOf, class DirOf>
-void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
+APFSIM_INLINE_ALWAYS void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
                 const DirectionsF& d, DirOf dir_of, RTCRayHit16* p, int* valid) {
   LaneHits lanes;
   fill_packet<kFull>(*job, d, cnt, dir_of, valid, p, &lanes);
@@ -464,9 +464,12 @@ void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
   for (size_t i = 0; i < n; ++i) record(moving, job->out, i, stream[i].hit.geomID, stream[i].hit.primID, stream[i].ray.tfar);
 }
 
-void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
+namespace {
+
+// cast_packet16 at every SIMD level: the same operations, built for each
+// (packet16_at), inlined whole into each level's function.
+APFSIM_INLINE_ALWAYS void packet16_body(const EmbreeLayer& fixed, const EmbreeLayer* with_moving, CastJob* job) {
   const size_t n = job->n;
-  const EmbreeLayer* with_moving = moving.scene != nullptr ? &moving : nullptr;
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks
   alignas(64) int valid[16];
   size_t idx[16];
@@ -510,6 +513,36 @@ void EmbreeRayCaster::Impl::cast_packet16(CastJob* job) {
     for (size_t k = 0; k < cnt; ++k) idx[k] = base + k;
     cast_lanes(fixed, with_moving, job, cnt, listed, *job->dirs_S, listed, &p, valid);
   }
+}
+
+void packet16_baseline(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job) {
+  packet16_body(fixed, moving, job);
+}
+#if APFSIM_HAS_SIMD_LEVELS
+APFSIM_TARGET_AVX2 void packet16_avx2(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job) {
+  packet16_body(fixed, moving, job);
+}
+APFSIM_TARGET_AVX512 void packet16_avx512(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job) {
+  packet16_body(fixed, moving, job);
+}
+#endif
+
+}  // namespace
+
+void EmbreeRayCaster::Impl::cast_packet16(CastJob* job, SimdLevel level) {
+  const EmbreeLayer* with_moving = moving.scene != nullptr ? &moving : nullptr;
+#if APFSIM_HAS_SIMD_LEVELS
+  if (level == SimdLevel::kAvx512) return packet16_avx512(fixed, with_moving, job);
+  if (level == SimdLevel::kAvx2) return packet16_avx2(fixed, with_moving, job);
+#else
+  (void)level;
+#endif
+  packet16_baseline(fixed, with_moving, job);
+}
+
+SimdLevel EmbreeRayCaster::set_simd(SimdLevel level) {
+  simd_ = simd_clamp(level);
+  return simd_;
 }
 
 void EmbreeRayCaster::cast(const Vec3& origin_W_m, const Mat3& R_WS, const std::vector<Vec3>& dirs_S,
@@ -568,7 +601,7 @@ void EmbreeRayCaster::cast_floats(const Vec3& origin_W_m, const Mat3& R_WS, cons
       impl_->cast_stream(&job);
       break;
     case Mode::kPacket16:
-      impl_->cast_packet16(&job);
+      impl_->cast_packet16(&job, simd_);
       break;
   }
   last_skipped_ = job.skipped;

@@ -30,6 +30,7 @@
 #pragma once
 
 #include "core/geometry.hpp"
+#include "core/simd.hpp"
 #include "sim/lidar/ray_caster.hpp"
 
 #include <memory>
@@ -77,6 +78,12 @@ class EmbreeRayCaster final : public RayCaster {
   // given: it finds nothing outside the bounds.
   size_t last_cast_skipped() const { return last_skipped_; }
   void set_layout(int rays_per_column) override { rays_per_column_ = rays_per_column < 1 ? 1 : rays_per_column; }
+  // The vector level the packet mode's own arithmetic (each packet's rays,
+  // its lanes' hits) runs at: the CPU's best by default. Every level gives
+  // the same hits bit for bit (core/simd.hpp). Returns the level set: the
+  // one asked for, or the CPU's best if that is lower.
+  SimdLevel set_simd(SimdLevel level);
+  SimdLevel simd() const { return simd_; }
 
  private:
   struct Impl;
@@ -88,6 +95,7 @@ class EmbreeRayCaster final : public RayCaster {
   Mode mode_;
   int rays_per_column_ = 1;
   size_t last_skipped_ = 0;
+  SimdLevel simd_ = simd_supported();
 };
 
 }  // namespace apfsim::sim

@@ -6,6 +6,7 @@
 // z = z_g in closed form and Embree is asked only for obstacles nearer.
 #pragma once
 
+#include "core/simd.hpp"
 #include "sim/lidar/ray_caster.hpp"
 #include "sim/lidar/scan_pattern.hpp"
 
@@ -44,7 +45,7 @@ struct PreparedRay {
   float dx, dy, dz, tfar;
   bool ground;
 };
-inline PreparedRay prepare_ray(const RayFrame& f, float x, float y, float z) {
+APFSIM_INLINE_ALWAYS PreparedRay prepare_ray(const RayFrame& f, float x, float y, float z) {
   const float wx = f.r00 * x + (f.r01 * y + f.r02 * z);
   const float wy = f.r10 * x + (f.r11 * y + f.r12 * z);
   const float wz = f.r20 * x + (f.r21 * y + f.r22 * z);
@@ -78,7 +79,7 @@ CullBox cull_box(const float lo[3], const float hi[3], const float origin[3], fl
 // Embree takes them), can meet the box: false only if it surely does not.
 // A slab test in float; its rounding (relative 1e-7 of t) is far inside the
 // box's margin, and a NaN (d = 0 on a slab's face) leaves the axis open.
-inline bool segment_may_meet(const CullBox& b, float ox, float oy, float oz, float dx, float dy, float dz,
+APFSIM_INLINE_ALWAYS bool segment_may_meet(const CullBox& b, float ox, float oy, float oz, float dx, float dy, float dz,
                              float tfar) {
   const float o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
   float t0 = 0.0f, t1 = tfar;

@@ -1,0 +1,70 @@
+// The vector instruction sets a few hot loops are built for, beside the
+// baseline x86-64 (SSE2) build, and which one a CPU runs.
+//
+// A loop built for several levels (the LiDAR's packet fill and its points)
+// does the same IEEE operations in the same order at every level: the
+// project builds with -ffp-contract=off (no fused multiply-add, which
+// AVX-512F carries), and no level reassociates a sum. Every level gives
+// the baseline's results bit for bit; the tests compare each level the CPU
+// has against the baseline (e.g. Lidar.EveryVectorLevelGivesTheBaselineScan).
+#pragma once
+
+namespace apfsim {
+
+enum class SimdLevel {
+  kBaseline = 0,  // x86-64's SSE2 (or any other CPU)
+  kAvx2 = 1,      // 8 floats, 4 doubles
+  kAvx512 = 2,    // AVX-512F: 16 floats, 8 doubles
+};
+
+// The best level this CPU runs (checked once, by cpuid).
+inline SimdLevel simd_supported() {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  static const SimdLevel level = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
+    if (__builtin_cpu_supports("avx2")) return SimdLevel::kAvx2;
+    return SimdLevel::kBaseline;
+  }();
+  return level;
+#else
+  return SimdLevel::kBaseline;
+#endif
+}
+
+// `wanted`, or the best level the CPU runs if that is lower (a level the
+// CPU lacks would stop the process on its first instruction).
+inline SimdLevel simd_clamp(SimdLevel wanted) {
+  const SimdLevel top = simd_supported();
+  return static_cast<int>(wanted) <= static_cast<int>(top) ? wanted : top;
+}
+
+inline const char* simd_name(SimdLevel level) {
+  switch (level) {
+    case SimdLevel::kAvx512:
+      return "avx512";
+    case SimdLevel::kAvx2:
+      return "avx2";
+    case SimdLevel::kBaseline:
+      break;
+  }
+  return "baseline";
+}
+
+}  // namespace apfsim
+
+// APFSIM_TARGET_AVX2 / APFSIM_TARGET_AVX512: the attribute that builds one
+// function for that level (empty where there is no such level; the
+// dispatch then never picks it).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define APFSIM_HAS_SIMD_LEVELS 1
+#define APFSIM_TARGET_AVX2 __attribute__((target("avx2")))
+#define APFSIM_TARGET_AVX512 __attribute__((target("avx512f")))
+#else
+#define APFSIM_HAS_SIMD_LEVELS 0
+#define APFSIM_TARGET_AVX2
+#define APFSIM_TARGET_AVX512
+#endif
+// A helper a level's function must take in whole (GCC does not inline
+// across target attributes by itself as readily).
+#define APFSIM_INLINE_ALWAYS inline __attribute__((always_inline))
