@@ -22,6 +22,7 @@ inline SimdLevel simd_supported() {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   static const SimdLevel level = [] {
     __builtin_cpu_init();
+    if (!__builtin_cpu_supports("popcnt")) return SimdLevel::kBaseline;
     if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
     if (__builtin_cpu_supports("avx2")) return SimdLevel::kAvx2;
     return SimdLevel::kBaseline;
@@ -54,12 +55,14 @@ inline const char* simd_name(SimdLevel level) {
 }  // namespace apfsim
 
 // APFSIM_TARGET_AVX2 / APFSIM_TARGET_AVX512: the attribute that builds one
-// function for that level (empty where there is no such level; the
-// dispatch then never picks it).
+// function for that level, with POPCNT, which every CPU of either level has
+// (empty where there is no such level; the dispatch then never picks it).
+// A loop need not be built for every level: one without an AVX2 build runs
+// its baseline there.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define APFSIM_HAS_SIMD_LEVELS 1
-#define APFSIM_TARGET_AVX2 __attribute__((target("avx2")))
-#define APFSIM_TARGET_AVX512 __attribute__((target("avx512f")))
+#define APFSIM_TARGET_AVX2 __attribute__((target("avx2,popcnt")))
+#define APFSIM_TARGET_AVX512 __attribute__((target("avx512f,popcnt")))
 #else
 #define APFSIM_HAS_SIMD_LEVELS 0
 #define APFSIM_TARGET_AVX2

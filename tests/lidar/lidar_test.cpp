@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <random>
 
@@ -390,6 +391,122 @@ TEST(Lidar, ScanOfSevenChannelsKeepsEveryReturnWithItsRing) {
   }
   EXPECT_EQ(k, scan.points_W_m.size());
   EXPECT_GT(k, 1000u);
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+// Every vector level this CPU runs gives the baseline's scan bit for bit:
+// points, rings, ranges, objects, with and without noise, for the VLP-16
+// and for 7 channels over a partial FOV (counts of returns that are not
+// whole vector steps). The two tests above check the CPU's best level
+// against Eigen's expression.
+TEST(Lidar, EveryVectorLevelGivesTheBaselineScan) {
+  if (simd_supported() == SimdLevel::kBaseline) GTEST_SKIP() << "this CPU has no vector level beyond the baseline";
+  const WorldGeometry g = testing::mixed_world(7);
+  LidarConfig vlp16;
+  LidarConfig seven;
+  seven.range_max_m = 30.0;
+  seven.channels = 7;
+  seven.fov_v_deg = 24.0;
+  seven.fov_h_deg = 200.0;
+  seven.azimuth_step_deg = 0.3;
+  for (LidarConfig c : {vlp16, seven}) {
+    for (double noise : {0.0, 0.02}) {
+      c.noise_std_m = noise;
+      Lidar baseline(c, std::make_shared<EmbreeRayCaster>(g));
+      Lidar vector(c, std::make_shared<EmbreeRayCaster>(g));
+      ASSERT_EQ(baseline.set_simd(SimdLevel::kBaseline), SimdLevel::kBaseline);
+      for (SimdLevel level : {SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+        if (vector.set_simd(level) != level) continue;
+        std::mt19937_64 rng_a(5), rng_b(5);
+        for (const Vec3& o : {Vec3(0, 0, 2), Vec3(3, -2, 1.2), Vec3(-20, -15, 6)}) {
+          const Mat3 R = pose(o, 0.7, 0.1, -0.05).linear();
+          LidarScan a, b;
+          baseline.scan(o, R, &rng_a, &a);
+          vector.scan(o, R, &rng_b, &b);
+          const std::string at = std::string(simd_name(level)) + ", noise " + std::to_string(noise);
+          EXPECT_GT(a.hits, 1000) << at;
+          EXPECT_EQ(a.hits, b.hits) << at;
+          EXPECT_TRUE(same_bits(a.points_W_m, b.points_W_m)) << at;
+          EXPECT_TRUE(same_bits(a.ring, b.ring)) << at;
+          EXPECT_TRUE(same_bits(a.range_m, b.range_m)) << at;
+          EXPECT_TRUE(same_bits(a.object, b.object)) << at;
+        }
+      }
+    }
+  }
+}
+
+// A caster that gives preset hits, whatever the rays.
+class PresetCaster final : public RayCaster {
+ public:
+  explicit PresetCaster(RayHits hits) : hits_(std::move(hits)) {}
+  void cast(const Vec3&, const Mat3&, const std::vector<Vec3>& dirs_S, double, RayHits* out) override {
+    *out = hits_;
+    out->range_m.resize(dirs_S.size(), std::numeric_limits<float>::infinity());
+    out->object.resize(dirs_S.size(), kNoHit);
+  }
+  void set_time(double) override {}
+  const char* name() const override { return "preset"; }
+
+ private:
+  RayHits hits_;
+};
+
+// Which rays are returns, at every level, against the rule itself: a hit
+// whose range r has r > 0 and r <= range_max in double. The ranges are a
+// seeded mix of the edge cases (exactly range_max, the floats on either
+// side of it, 0, -0, negative, NaN, infinity) and ordinary values, on hits,
+// the ground and misses.
+void returns_are_the_hits_in_zero_to(double range_max) {
+  LidarConfig c;
+  c.range_max_m = range_max;
+  const ScanPattern pattern(c);
+  const float max_f = static_cast<float>(c.range_max_m);
+  const float edges[] = {max_f,
+                         std::nextafter(max_f, 0.0f),
+                         std::nextafter(max_f, 100.0f),
+                         0.0f,
+                         -0.0f,
+                         -1.0f,
+                         std::numeric_limits<float>::denorm_min(),
+                         std::numeric_limits<float>::quiet_NaN(),
+                         std::numeric_limits<float>::infinity()};
+  std::mt19937_64 rng(3);
+  RayHits hits;
+  for (int i = 0; i < pattern.rays(); ++i) {
+    const auto pick = rng() % 16;
+    hits.range_m.push_back(pick < 9 ? edges[pick] : static_cast<float>(rng() % 5000) * 0.01f);
+    const auto what = rng() % 4;
+    hits.object.push_back(what == 0 ? kNoHit : what == 1 ? kHitGround : static_cast<int>(rng() % 7));
+  }
+  std::vector<size_t> want;
+  for (size_t i = 0; i < hits.range_m.size(); ++i) {
+    const double r = hits.range_m[i];
+    if (hits.object[i] != kNoHit && r > 0.0 && r <= c.range_max_m) want.push_back(i);
+  }
+  ASSERT_GT(want.size(), 5000u);
+  for (SimdLevel level : {SimdLevel::kBaseline, SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+    Lidar lidar(c, std::make_shared<PresetCaster>(hits));
+    if (lidar.set_simd(level) != level) continue;
+    const LidarScan scan = lidar.scan(Vec3(1, 2, 3), Mat3::Identity());
+    ASSERT_EQ(scan.range_m.size(), want.size()) << simd_name(level);
+    for (size_t k = 0; k < want.size(); ++k) {
+      ASSERT_EQ(std::memcmp(&scan.range_m[k], &hits.range_m[want[k]], sizeof(float)), 0) << simd_name(level) << " " << k;
+      ASSERT_EQ(scan.object[k], hits.object[want[k]]) << simd_name(level) << " " << k;
+      ASSERT_EQ(scan.ring[k], want[k] % 16) << simd_name(level) << " " << k;
+    }
+  }
+}
+
+TEST(Lidar, ReturnsAreTheHitsInZeroToRangeMaxAtEveryLevel) {
+  for (double range_max : {40.0, 37.3}) {  // a float, and not one (the double compare matters)
+    SCOPED_TRACE(range_max);
+    returns_are_the_hits_in_zero_to(range_max);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, LidarTest, ::testing::Values(Backend::kBullet, Backend::kEmbree),

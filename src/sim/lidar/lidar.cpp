@@ -6,6 +6,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if APFSIM_HAS_SIMD_LEVELS
+#include <immintrin.h>
+#endif
 
 namespace apfsim::sim {
 
@@ -77,7 +80,7 @@ struct ReturnWriter {
 };
 
 // The rays i < n with a return (a hit, its range in (0, range_max]) into
-// ret, in ray order; returns their count. ret has room for n + 3: every
+// ret, in ray order; returns their count. ret has room for n + 16: every
 // step writes whole, the count advances by the rays kept. With SSE2, four
 // rays a step: the tests as in_range makes them (the range in double), and
 // the kept lanes' indices from a table of the 16 masks.
@@ -99,7 +102,7 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
     const int m = in & hit;
     const __m128i idx = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(i)), _mm_load_si128(reinterpret_cast<const __m128i*>(kLanes[m])));
     _mm_storeu_si128(reinterpret_cast<__m128i*>(ret + kept), idx);
-    kept += static_cast<size_t>(__builtin_popcount(static_cast<unsigned>(m)));
+    kept += static_cast<size_t>((0x4332322132212110ull >> (4 * m)) & 0xF);  // m's bits set
   }
 #endif
   for (; i < n; ++i) {
@@ -109,7 +112,104 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
   return kept;
 }
 
+#if APFSIM_HAS_SIMD_LEVELS
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*, which it then
+// reports as maybe uninitialized (GCC bug 105593, fixed in 13).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// returns_without_noise with AVX-512F, 16 rays a step: the same tests (the
+// range in double, ordered compares as C's), the kept lanes' indices
+// compressed in a register (a compress to memory is slow on some CPUs) and
+// stored whole.
+APFSIM_TARGET_AVX512 size_t returns_without_noise_avx512(const float* range, const int* object, size_t n,
+                                                         double range_max, std::uint32_t* ret) {
+  size_t kept = 0, i = 0;
+  const __m512d zero = _mm512_setzero_pd(), top = _mm512_set1_pd(range_max);
+  const __m512i no_hit = _mm512_set1_epi32(kNoHit);
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  for (; i + 16 <= n; i += 16) {
+    const __m512 r = _mm512_loadu_ps(range + i);
+    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(r));
+    const __m512d hi = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(r), 1)));
+    const unsigned hit = _mm512_cmpneq_epi32_mask(_mm512_loadu_si512(object + i), no_hit);
+    const unsigned in_lo = _mm512_cmp_pd_mask(lo, zero, _CMP_GT_OQ) & _mm512_cmp_pd_mask(lo, top, _CMP_LE_OQ);
+    const unsigned in_hi = _mm512_cmp_pd_mask(hi, zero, _CMP_GT_OQ) & _mm512_cmp_pd_mask(hi, top, _CMP_LE_OQ);
+    const auto m = static_cast<__mmask16>((in_lo | (in_hi << 8)) & hit);
+    const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(i)), lane);
+    _mm512_storeu_si512(ret + kept, _mm512_maskz_compress_epi32(m, idx));
+    kept += static_cast<size_t>(__builtin_popcount(m));
+  }
+  for (; i < n; ++i) {
+    ret[kept] = static_cast<std::uint32_t>(i);
+    kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
+  }
+  return kept;
+}
+
+// Pass 2 with AVX-512F, eight returns a step, while eight are left; returns
+// the first return not written. Each return's work is ReturnWriter::two's,
+// lane by lane: the column and channel, the ring, range and object, the
+// direction's products and the point's sums in the same order; the points'
+// x, y and z are then interleaved into the 24 floats of eight Vector3f.
+APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, const Vec3& o_W, const Mat3& R) {
+  static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are packed float triples");
+  const __m512d half = _mm512_set1_pd(0.5), per_channel = _mm512_set1_pd(w.per_channel);
+  const __m256i channels = _mm256_set1_epi32(static_cast<int>(w.channels));
+  // Output float m of eight points (m < 24): x, y or z (m % 3) of point m / 3,
+  // as lanes of (x | y) and z.
+  const __m512i first = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
+  const __m512i second = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+  size_t k = 0;
+  for (; k + 8 <= kept; k += 8) {
+    const __m256i ray = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w.ray + k));
+    const __m256i col = _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(ray), half), per_channel));
+    const __m256i ch = _mm256_sub_epi32(ray, _mm256_mullo_epi32(col, channels));
+    __m512d r;
+    __m256 r_f;
+    if (w.noisy_range != nullptr) {
+      r = _mm512_loadu_pd(w.noisy_range + k);
+      r_f = _mm512_cvtpd_ps(r);
+    } else {
+      r_f = _mm256_i32gather_ps(w.range, ray, 4);
+      r = _mm512_cvtps_pd(r_f);
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(w.ring + k),
+                     _mm256_castsi256_si128(_mm512_cvtepi32_epi16(_mm512_castsi256_si512(ch))));
+    _mm256_storeu_ps(w.range_out + k, r_f);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(w.object_out + k), _mm256_i32gather_epi32(w.object, ray, 4));
+    const __m512d ce = _mm512_i32gather_pd(ch, w.cos_el, 8);
+    const __m512d d[3] = {_mm512_mul_pd(ce, _mm512_i32gather_pd(col, w.cos_az, 8)),
+                          _mm512_mul_pd(ce, _mm512_i32gather_pd(col, w.sin_az, 8)), _mm512_i32gather_pd(ch, w.sin_el, 8)};
+    __m256 xyz[3];
+    for (int row = 0; row < 3; ++row) {
+      __m512d term[3];
+      for (int j = 0; j < 3; ++j) term[j] = _mm512_mul_pd(_mm512_mul_pd(r, _mm512_set1_pd(R(row, j))), d[j]);
+      const __m512d sum = row < 2 ? _mm512_add_pd(_mm512_add_pd(term[0], term[1]), term[2])
+                                  : _mm512_add_pd(term[0], _mm512_add_pd(term[1], term[2]));
+      xyz[row] = _mm512_cvtpd_ps(_mm512_add_pd(_mm512_set1_pd(o_W(row)), sum));
+    }
+    const __m512 xy = _mm512_castpd_ps(
+        _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(xyz[0])), _mm256_castps_pd(xyz[1]), 1));
+    const __m512 z = _mm512_castps256_ps512(xyz[2]);
+    float* out = w.points[k].data();
+    _mm512_storeu_ps(out, _mm512_permutex2var_ps(xy, first, z));
+    _mm256_storeu_ps(out + 16, _mm512_castps512_ps256(_mm512_permutex2var_ps(xy, second, z)));
+  }
+  return k;
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+#endif
+
 }  // namespace
+
+SimdLevel Lidar::set_simd(SimdLevel level) {
+  simd_ = simd_clamp(level);
+  return simd_;
+}
 
 Lidar::Lidar(const LidarConfig& config, std::shared_ptr<RayCaster> caster)
     : config_(config), pattern_(config), caster_(std::move(caster)) {
@@ -132,11 +232,18 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   // branch-free: every ray is written and the count advances by the test
   // (one spare slot). With noise, a draw for every ray that hit, in ray
   // order, and the noisy range kept beside the ray.
-  returns_.resize(n + 4);
+  returns_.resize(n + 16);
   std::uint32_t* ret = returns_.data();
   const float* range = hits_.range_m.data();
   const int* object = hits_.object.data();
   size_t kept = 0;
+  // The AVX-512F loops (indices in 32-bit lanes); AVX2 and the baseline
+  // run the SSE2 ones.
+#if APFSIM_HAS_SIMD_LEVELS
+  const bool vector_512 = simd_ == SimdLevel::kAvx512 && n < (size_t{1} << 31);
+#else
+  const bool vector_512 = false;
+#endif
   if (noisy) {
     noisy_range_.resize(n);
     std::normal_distribution<double> noise(0.0, config_.noise_std_m);
@@ -148,7 +255,8 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
       ret[kept++] = static_cast<std::uint32_t>(i);
     }
   } else {
-    kept = returns_without_noise(range, object, n, range_max, ret);
+    kept = vector_512 ? returns_without_noise_avx512(range, object, n, range_max, ret)
+                      : returns_without_noise(range, object, n, range_max, ret);
   }
 
   // Pass 2: the points. A ray's direction is rebuilt from the pattern's
@@ -169,6 +277,9 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   const Vec3 o_W = p_W_m;
   const Mat3 R = R_WS;
   size_t k = 0;
+#if APFSIM_HAS_SIMD_LEVELS
+  if (vector_512) k = points_avx512(w, kept, o_W, R);
+#endif
 #if defined(__SSE2__)
   for (; k + 2 <= kept; k += 2) w.two(k, o_W, R);
 #endif
