@@ -399,9 +399,9 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
 }
 
 // Every vector level this CPU runs gives the baseline's scan bit for bit:
-// points, rings, ranges, objects, with and without noise, for the VLP-16
-// and for 7 channels over a partial FOV (counts of returns that are not
-// whole vector steps). The two tests above check the CPU's best level
+// points, rings, ranges, objects, with and without noise, for the VLP-16,
+// 7 channels over a partial FOV (counts of returns that are not whole
+// vector steps) and 40 channels (beyond the factors a register holds). The two tests above check the CPU's best level
 // against Eigen's expression.
 TEST(Lidar, EveryVectorLevelGivesTheBaselineScan) {
   if (simd_supported() == SimdLevel::kBaseline) GTEST_SKIP() << "this CPU has no vector level beyond the baseline";
@@ -413,7 +413,11 @@ TEST(Lidar, EveryVectorLevelGivesTheBaselineScan) {
   seven.fov_v_deg = 24.0;
   seven.fov_h_deg = 200.0;
   seven.azimuth_step_deg = 0.3;
-  for (LidarConfig c : {vlp16, seven}) {
+  LidarConfig many = vlp16;  // more channels than a register of factors holds
+  many.channels = 40;
+  many.fov_v_deg = 40.0;
+  many.azimuth_step_deg = 0.5;
+  for (LidarConfig c : {vlp16, seven, many}) {
     for (double noise : {0.0, 0.02}) {
       c.noise_std_m = noise;
       Lidar baseline(c, std::make_shared<EmbreeRayCaster>(g));
@@ -460,8 +464,11 @@ class PresetCaster final : public RayCaster {
 // whose range r has r > 0 and r <= range_max in double. The ranges are a
 // seeded mix of the edge cases (exactly range_max, the floats on either
 // side of it, 0, -0, negative, NaN, infinity) and ordinary values, on hits,
-// the ground and misses.
-void returns_are_the_hits_in_zero_to(double range_max) {
+// the ground and misses, densely and sparsely; the points at every level
+// are the baseline's.
+// hit_one_in: about one ray in this many hits (1: three in four; 16: the
+// returns lie columns apart, the points' factors then come from gathers).
+void returns_are_the_hits_in_zero_to(double range_max, unsigned hit_one_in) {
   LidarConfig c;
   c.range_max_m = range_max;
   const ScanPattern pattern(c);
@@ -481,18 +488,26 @@ void returns_are_the_hits_in_zero_to(double range_max) {
     const auto pick = rng() % 16;
     hits.range_m.push_back(pick < 9 ? edges[pick] : static_cast<float>(rng() % 5000) * 0.01f);
     const auto what = rng() % 4;
-    hits.object.push_back(what == 0 ? kNoHit : what == 1 ? kHitGround : static_cast<int>(rng() % 7));
+    const bool hit = hit_one_in <= 1 || rng() % hit_one_in == 0;
+    hits.object.push_back(what == 0 || !hit ? kNoHit : what == 1 ? kHitGround : static_cast<int>(rng() % 7));
   }
   std::vector<size_t> want;
   for (size_t i = 0; i < hits.range_m.size(); ++i) {
     const double r = hits.range_m[i];
     if (hits.object[i] != kNoHit && r > 0.0 && r <= c.range_max_m) want.push_back(i);
   }
-  ASSERT_GT(want.size(), 5000u);
+  ASSERT_GT(want.size(), 5000u / hit_one_in);
+  Lidar baseline(c, std::make_shared<PresetCaster>(hits));
+  baseline.set_simd(SimdLevel::kBaseline);
+  const Mat3 R = pose(Vec3::Zero(), 0.4, 0.1, -0.2).linear();
+  const LidarScan base = baseline.scan(Vec3(1, 2, 3), R);
   for (SimdLevel level : {SimdLevel::kBaseline, SimdLevel::kAvx2, SimdLevel::kAvx512}) {
     Lidar lidar(c, std::make_shared<PresetCaster>(hits));
     if (lidar.set_simd(level) != level) continue;
-    const LidarScan scan = lidar.scan(Vec3(1, 2, 3), Mat3::Identity());
+    const LidarScan scan = lidar.scan(Vec3(1, 2, 3), R);
+    ASSERT_EQ(scan.points_W_m.size(), base.points_W_m.size());
+    EXPECT_EQ(std::memcmp(scan.points_W_m.data(), base.points_W_m.data(), scan.points_W_m.size() * sizeof(Eigen::Vector3f)), 0)
+        << simd_name(level);
     ASSERT_EQ(scan.range_m.size(), want.size()) << simd_name(level);
     for (size_t k = 0; k < want.size(); ++k) {
       ASSERT_EQ(std::memcmp(&scan.range_m[k], &hits.range_m[want[k]], sizeof(float)), 0) << simd_name(level) << " " << k;
@@ -504,8 +519,10 @@ void returns_are_the_hits_in_zero_to(double range_max) {
 
 TEST(Lidar, ReturnsAreTheHitsInZeroToRangeMaxAtEveryLevel) {
   for (double range_max : {40.0, 37.3}) {  // a float, and not one (the double compare matters)
-    SCOPED_TRACE(range_max);
-    returns_are_the_hits_in_zero_to(range_max);
+    for (unsigned hit_one_in : {1u, 16u}) {
+      SCOPED_TRACE(std::to_string(range_max) + " m, one ray in " + std::to_string(hit_one_in));
+      returns_are_the_hits_in_zero_to(range_max, hit_one_in);
+    }
   }
 }
 

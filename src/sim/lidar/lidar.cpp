@@ -153,7 +153,12 @@ APFSIM_TARGET_AVX512 size_t returns_without_noise_avx512(const float* range, con
 // lane by lane: the column and channel, the ring, range and object, the
 // direction's products and the point's sums in the same order; the points'
 // x, y and z are then interleaved into the 24 floats of eight Vector3f.
-APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, const Vec3& o_W, const Mat3& R) {
+// The factors and hits come from in-register permutes of the tables where
+// the eight returns lie close together (up to 16 channels; eight columns;
+// 16 rays), which they mostly do, and from gathers where not. `rays` and
+// `columns` bound the tables.
+APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, size_t rays, size_t columns,
+                                          const Vec3& o_W, const Mat3& R) {
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are packed float triples");
   const __m512d half = _mm512_set1_pd(0.5), per_channel = _mm512_set1_pd(w.per_channel);
   const __m256i channels = _mm256_set1_epi32(static_cast<int>(w.channels));
@@ -161,27 +166,66 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, co
   // as lanes of (x | y) and z.
   const __m512i first = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
   const __m512i second = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+  // The channel factors in two registers each (up to 16 channels).
+  const bool few_channels = w.channels <= 16;
+  alignas(64) double el[2][16] = {};
+  for (size_t c = 0; few_channels && c < w.channels; ++c) {
+    el[0][c] = w.cos_el[c];
+    el[1][c] = w.sin_el[c];
+  }
+  const __m512d cos_el[2] = {_mm512_load_pd(el[0]), _mm512_load_pd(el[0] + 8)};
+  const __m512d sin_el[2] = {_mm512_load_pd(el[1]), _mm512_load_pd(el[1] + 8)};
+  auto column_of = [&](std::uint32_t i) {
+    return static_cast<size_t>((static_cast<double>(i) + 0.5) * w.per_channel);
+  };
   size_t k = 0;
   for (; k + 8 <= kept; k += 8) {
     const __m256i ray = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w.ray + k));
     const __m256i col = _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(ray), half), per_channel));
     const __m256i ch = _mm256_sub_epi32(ray, _mm256_mullo_epi32(col, channels));
+    const std::uint32_t i0 = w.ray[k], i7 = w.ray[k + 7];
     __m512d r;
     __m256 r_f;
+    __m256i object;
+    const bool near_rays = i7 - i0 < 16 && i0 + 16 <= rays;
+    if (near_rays) {
+      const __m512i rel = _mm512_castsi256_si512(_mm256_sub_epi32(ray, _mm256_set1_epi32(static_cast<int>(i0))));
+      object = _mm512_castsi512_si256(_mm512_permutexvar_epi32(rel, _mm512_loadu_si512(w.object + i0)));
+      if (w.noisy_range == nullptr) r_f = _mm512_castps512_ps256(_mm512_permutexvar_ps(rel, _mm512_loadu_ps(w.range + i0)));
+    } else {
+      object = _mm256_i32gather_epi32(w.object, ray, 4);
+      if (w.noisy_range == nullptr) r_f = _mm256_i32gather_ps(w.range, ray, 4);
+    }
     if (w.noisy_range != nullptr) {
       r = _mm512_loadu_pd(w.noisy_range + k);
       r_f = _mm512_cvtpd_ps(r);
     } else {
-      r_f = _mm256_i32gather_ps(w.range, ray, 4);
       r = _mm512_cvtps_pd(r_f);
     }
     _mm_storeu_si128(reinterpret_cast<__m128i*>(w.ring + k),
                      _mm256_castsi256_si128(_mm512_cvtepi32_epi16(_mm512_castsi256_si512(ch))));
     _mm256_storeu_ps(w.range_out + k, r_f);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(w.object_out + k), _mm256_i32gather_epi32(w.object, ray, 4));
-    const __m512d ce = _mm512_i32gather_pd(ch, w.cos_el, 8);
-    const __m512d d[3] = {_mm512_mul_pd(ce, _mm512_i32gather_pd(col, w.cos_az, 8)),
-                          _mm512_mul_pd(ce, _mm512_i32gather_pd(col, w.sin_az, 8)), _mm512_i32gather_pd(ch, w.sin_el, 8)};
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(w.object_out + k), object);
+    __m512d ce, se;
+    if (few_channels) {
+      const __m512i ch64 = _mm512_cvtepu32_epi64(ch);
+      ce = _mm512_permutex2var_pd(cos_el[0], ch64, cos_el[1]);
+      se = _mm512_permutex2var_pd(sin_el[0], ch64, sin_el[1]);
+    } else {
+      ce = _mm512_i32gather_pd(ch, w.cos_el, 8);
+      se = _mm512_i32gather_pd(ch, w.sin_el, 8);
+    }
+    __m512d ca, sa;
+    const size_t col0 = column_of(i0);
+    if (column_of(i7) - col0 < 8 && col0 + 8 <= columns) {
+      const __m512i rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(col, _mm256_set1_epi32(static_cast<int>(col0))));
+      ca = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.cos_az + col0));
+      sa = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.sin_az + col0));
+    } else {
+      ca = _mm512_i32gather_pd(col, w.cos_az, 8);
+      sa = _mm512_i32gather_pd(col, w.sin_az, 8);
+    }
+    const __m512d d[3] = {_mm512_mul_pd(ce, ca), _mm512_mul_pd(ce, sa), se};
     __m256 xyz[3];
     for (int row = 0; row < 3; ++row) {
       __m512d term[3];
@@ -278,7 +322,7 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
   const Mat3 R = R_WS;
   size_t k = 0;
 #if APFSIM_HAS_SIMD_LEVELS
-  if (vector_512) k = points_avx512(w, kept, o_W, R);
+  if (vector_512) k = points_avx512(w, kept, n, static_cast<size_t>(pattern_.columns()), o_W, R);
 #endif
 #if defined(__SSE2__)
   for (; k + 2 <= kept; k += 2) w.two(k, o_W, R);
