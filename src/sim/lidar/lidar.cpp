@@ -148,6 +148,35 @@ APFSIM_TARGET_AVX512 size_t returns_without_noise_avx512(const float* range, con
   return kept;
 }
 
+// Eight points' x, y and z (xyz[0..2]) as the 24 floats of eight Vector3f
+// at out: output float m is x, y or z (m % 3) of point m / 3, taken from the
+// lanes of (x | y) and z.
+APFSIM_TARGET_AVX512 APFSIM_INLINE_ALWAYS void store_points_avx512(const __m256 xyz[3], float* out) {
+  const __m512i first = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
+  const __m512i second = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
+  const __m512 xy = _mm512_castpd_ps(
+      _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(xyz[0])), _mm256_castps_pd(xyz[1]), 1));
+  const __m512 z = _mm512_castps256_ps512(xyz[2]);
+  _mm512_storeu_ps(out, _mm512_permutex2var_ps(xy, first, z));
+  _mm256_storeu_ps(out + 16, _mm512_castps512_ps256(_mm512_permutex2var_ps(xy, second, z)));
+}
+
+// The azimuth factors of eight returns' columns `col` (col0 and col7 the
+// first and last): a permute of the eight columns from col0 where they lie
+// within them, else gathers.
+APFSIM_TARGET_AVX512 APFSIM_INLINE_ALWAYS void azimuth_factors_avx512(const ReturnWriter& w, __m256i col, size_t col0,
+                                                                    size_t col7, size_t columns, __m512d* ca,
+                                                                    __m512d* sa) {
+  if (col7 - col0 < 8 && col0 + 8 <= columns) {
+    const __m512i rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(col, _mm256_set1_epi32(static_cast<int>(col0))));
+    *ca = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.cos_az + col0));
+    *sa = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.sin_az + col0));
+  } else {
+    *ca = _mm512_i32gather_pd(col, w.cos_az, 8);
+    *sa = _mm512_i32gather_pd(col, w.sin_az, 8);
+  }
+}
+
 // Pass 2 with AVX-512F, eight returns a step, while eight are left; returns
 // the first return not written. Each return's work is ReturnWriter::two's,
 // lane by lane: the column and channel, the ring, range and object, the
@@ -162,10 +191,6 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
   static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "points are packed float triples");
   const __m512d half = _mm512_set1_pd(0.5), per_channel = _mm512_set1_pd(w.per_channel);
   const __m256i channels = _mm256_set1_epi32(static_cast<int>(w.channels));
-  // Output float m of eight points (m < 24): x, y or z (m % 3) of point m / 3,
-  // as lanes of (x | y) and z.
-  const __m512i first = _mm512_setr_epi32(0, 8, 16, 1, 9, 17, 2, 10, 18, 3, 11, 19, 4, 12, 20, 5);
-  const __m512i second = _mm512_setr_epi32(13, 21, 6, 14, 22, 7, 15, 23, 0, 0, 0, 0, 0, 0, 0, 0);
   // The channel factors in two registers each (up to 16 channels).
   const bool few_channels = w.channels <= 16;
   alignas(64) double el[2][16] = {};
@@ -206,7 +231,7 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
                      _mm256_castsi256_si128(_mm512_cvtepi32_epi16(_mm512_castsi256_si512(ch))));
     _mm256_storeu_ps(w.range_out + k, r_f);
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(w.object_out + k), object);
-    __m512d ce, se;
+    __m512d ce, se, ca, sa;
     if (few_channels) {
       const __m512i ch64 = _mm512_cvtepu32_epi64(ch);
       ce = _mm512_permutex2var_pd(cos_el[0], ch64, cos_el[1]);
@@ -215,16 +240,7 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
       ce = _mm512_i32gather_pd(ch, w.cos_el, 8);
       se = _mm512_i32gather_pd(ch, w.sin_el, 8);
     }
-    __m512d ca, sa;
-    const size_t col0 = column_of(i0);
-    if (column_of(i7) - col0 < 8 && col0 + 8 <= columns) {
-      const __m512i rel = _mm512_cvtepu32_epi64(_mm256_sub_epi32(col, _mm256_set1_epi32(static_cast<int>(col0))));
-      ca = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.cos_az + col0));
-      sa = _mm512_permutexvar_pd(rel, _mm512_loadu_pd(w.sin_az + col0));
-    } else {
-      ca = _mm512_i32gather_pd(col, w.cos_az, 8);
-      sa = _mm512_i32gather_pd(col, w.sin_az, 8);
-    }
+    azimuth_factors_avx512(w, col, column_of(i0), column_of(i7), columns, &ca, &sa);
     const __m512d d[3] = {_mm512_mul_pd(ce, ca), _mm512_mul_pd(ce, sa), se};
     __m256 xyz[3];
     for (int row = 0; row < 3; ++row) {
@@ -234,12 +250,7 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
                                   : _mm512_add_pd(term[0], _mm512_add_pd(term[1], term[2]));
       xyz[row] = _mm512_cvtpd_ps(_mm512_add_pd(_mm512_set1_pd(o_W(row)), sum));
     }
-    const __m512 xy = _mm512_castpd_ps(
-        _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_castps_pd(xyz[0])), _mm256_castps_pd(xyz[1]), 1));
-    const __m512 z = _mm512_castps256_ps512(xyz[2]);
-    float* out = w.points[k].data();
-    _mm512_storeu_ps(out, _mm512_permutex2var_ps(xy, first, z));
-    _mm256_storeu_ps(out + 16, _mm512_castps512_ps256(_mm512_permutex2var_ps(xy, second, z)));
+    store_points_avx512(xyz, w.points[k].data());
   }
   return k;
 }
