@@ -68,6 +68,17 @@ inline const char* simd_name(SimdLevel level) {
 #define APFSIM_TARGET_AVX2
 #define APFSIM_TARGET_AVX512
 #endif
+// Around AVX-512 code: GCC 12's AVX-512 intrinsics start from
+// _mm512_undefined_*, which it then reports as maybe uninitialized (GCC bug
+// 105593, fixed in 13).
+#if defined(__GNUC__) && !defined(__clang__)
+#define APFSIM_AVX512_WARNINGS_OFF \
+  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
+#define APFSIM_AVX512_WARNINGS_ON _Pragma("GCC diagnostic pop")
+#else
+#define APFSIM_AVX512_WARNINGS_OFF
+#define APFSIM_AVX512_WARNINGS_ON
+#endif
 // A helper a level's function must take in whole (GCC does not inline
 // across target attributes by itself as readily).
 #define APFSIM_INLINE_ALWAYS inline __attribute__((always_inline))

@@ -113,12 +113,7 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
 }
 
 #if APFSIM_HAS_SIMD_LEVELS
-// GCC 12's AVX-512 intrinsics start from _mm512_undefined_*, which it then
-// reports as maybe uninitialized (GCC bug 105593, fixed in 13).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
+APFSIM_AVX512_WARNINGS_OFF
 // returns_without_noise with AVX-512F, 16 rays a step: the same tests (the
 // range in double, ordered compares as C's), the kept lanes' indices
 // compressed in a register (a compress to memory is slow on some CPUs) and
@@ -254,9 +249,7 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
   }
   return k;
 }
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+APFSIM_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
