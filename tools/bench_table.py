@@ -56,11 +56,26 @@ def long_mission(path):
                     "  obstacles: []\nsensor:\n  enabled: false\n")
 
 
+def vector_level():
+    """The level core/simd.hpp's simd_supported() picks on this CPU."""
+    try:
+        flags = set(next(l for l in open("/proc/cpuinfo") if l.startswith("flags")).split(":")[1].split())
+    except (OSError, StopIteration):
+        return "unknown"
+    if "popcnt" not in flags:
+        return "baseline (SSE2)"
+    if "avx512f" in flags:
+        return "avx512"
+    return "avx2" if "avx2" in flags else "baseline (SSE2)"
+
+
 def main():
     build = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "build").resolve()
     apfsim = build / "apfsim"
     rows = []
     print(f"apfsim benchmark table ({os.cpu_count()} cores, {time.strftime('%Y-%m-%d')}; tools/bench.sh)\n")
+    print(f"Vector level of the LiDAR's loops: {vector_level()} (core/simd.hpp picks it by cpuid; every level "
+          "gives the same results bit for bit).\n")
 
     p = gbench(build / "tests/perception/bench_perception", "BM_ScanBullet/1|BM_ScanEmbree/2|BM_Cluster(Pcl|Fast)/0")
     rows.append(("one scan, 28,800 rays", "Embree packets of 16", fmt_t(p["BM_ScanEmbree/2"]),
