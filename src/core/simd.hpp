@@ -14,7 +14,7 @@ namespace apfsim {
 enum class SimdLevel {
   kBaseline = 0,  // x86-64's SSE2 (or any other CPU)
   kAvx2 = 1,      // 8 floats, 4 doubles
-  kAvx512 = 2,    // AVX-512F: 16 floats, 8 doubles
+  kAvx512 = 2,    // AVX-512F (with BMI2): 16 floats, 8 doubles
 };
 
 // The best level this CPU runs (checked once, by cpuid).
@@ -23,7 +23,7 @@ inline SimdLevel simd_supported() {
   static const SimdLevel level = [] {
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("popcnt")) return SimdLevel::kBaseline;
-    if (__builtin_cpu_supports("avx512f")) return SimdLevel::kAvx512;
+    if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("bmi2")) return SimdLevel::kAvx512;
     if (__builtin_cpu_supports("avx2")) return SimdLevel::kAvx2;
     return SimdLevel::kBaseline;
   }();
@@ -55,14 +55,15 @@ inline const char* simd_name(SimdLevel level) {
 }  // namespace apfsim
 
 // APFSIM_TARGET_AVX2 / APFSIM_TARGET_AVX512: the attribute that builds one
-// function for that level, with POPCNT, which every CPU of either level has
-// (empty where there is no such level; the dispatch then never picks it).
+// function for that level, with POPCNT (and BMI2 for AVX-512), which every
+// CPU of that level has (empty where there is no such level; the dispatch
+// then never picks it).
 // A loop need not be built for every level: one without an AVX2 build runs
 // its baseline there.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define APFSIM_HAS_SIMD_LEVELS 1
 #define APFSIM_TARGET_AVX2 __attribute__((target("avx2,popcnt")))
-#define APFSIM_TARGET_AVX512 __attribute__((target("avx512f,popcnt")))
+#define APFSIM_TARGET_AVX512 __attribute__((target("avx512f,popcnt,bmi2")))
 #else
 #define APFSIM_HAS_SIMD_LEVELS 0
 #define APFSIM_TARGET_AVX2

@@ -13,6 +13,9 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if APFSIM_HAS_SIMD_LEVELS
+#include <immintrin.h>
+#endif
 
 namespace apfsim::perception {
 
@@ -630,6 +633,43 @@ std::vector<PerceivedObstacle> summaries(const std::vector<Eigen::Vector3f>& poi
 
 // euclidean_clusters' checks: false if it gives no clusters; else the
 // tolerance and point bounds as the back ends take them.
+#if APFSIM_HAS_SIMD_LEVELS
+APFSIM_AVX512_WARNINGS_OFF
+// preprocess's point filter with AVX-512F, 16 points (48 floats) a step,
+// while 16 are left: a point is kept if its three coordinates are finite
+// (v - v == 0) and not its z < zmin, each float tested in place; the kept
+// points' floats are compressed in registers and stored whole, in order.
+// `out` has room for every input point (a step writes at most 48 floats
+// from the kept count, which is at most the input count). Returns the
+// points kept and the points read in *read.
+APFSIM_TARGET_AVX512 size_t filter_points_avx512(const float* in, size_t n, float zmin, float* out, size_t* read) {
+  constexpr std::uint64_t kFirst = 0x249249249249ull;  // bit 3p of every point p < 16
+  const __m512 lo = _mm512_set1_ps(zmin), zero = _mm512_setzero_ps();
+  size_t kept = 0, i = 0;
+  for (; i + 16 <= n; i += 16) {
+    __m512 v[3];
+    std::uint64_t finite = 0, below = 0;
+    for (int j = 0; j < 3; ++j) {
+      v[j] = _mm512_loadu_ps(in + 3 * i + 16 * j);
+      finite |= static_cast<std::uint64_t>(_mm512_cmp_ps_mask(_mm512_sub_ps(v[j], v[j]), zero, _CMP_EQ_OQ)) << (16 * j);
+      below |= static_cast<std::uint64_t>(_mm512_cmp_ps_mask(v[j], lo, _CMP_LT_OQ)) << (16 * j);
+    }
+    const std::uint64_t keep = _pext_u64(finite & (finite >> 1) & (finite >> 2), kFirst) & ~_pext_u64(below >> 2, kFirst);
+    const std::uint64_t floats = _pdep_u64(keep, kFirst) * 7;  // the three bits of every kept point
+    float* o = out + 3 * kept;
+    for (int j = 0; j < 3; ++j) {
+      const auto m = static_cast<__mmask16>(floats >> (16 * j));
+      _mm512_storeu_ps(o, _mm512_maskz_compress_ps(m, v[j]));
+      o += __builtin_popcount(m);
+    }
+    kept += static_cast<size_t>(__builtin_popcountll(keep));
+  }
+  *read = i;
+  return kept;
+}
+APFSIM_AVX512_WARNINGS_ON
+#endif
+
 bool cluster_arguments(const std::vector<Eigen::Vector3f>& points, double tolerance_m, int min_points, int max_points,
                        float* tol_f, unsigned* min_p, unsigned* max_p) {
   *tol_f = static_cast<float>(tolerance_m);
@@ -641,11 +681,26 @@ bool cluster_arguments(const std::vector<Eigen::Vector3f>& points, double tolera
 
 }  // namespace
 
-std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W, const ClusteringConfig& config) {
+std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W, const ClusteringConfig& config,
+                                        SimdLevel level) {
   std::vector<Eigen::Vector3f> kept;
+  size_t first = 0;  // the points the vector loop has read
+#if APFSIM_HAS_SIMD_LEVELS
+  if (simd_clamp(level) == SimdLevel::kAvx512 && points_W.size() >= 16) {
+    // Vector3f's constructor leaves the coordinates as they are: the
+    // resize writes nothing.
+    kept.resize(points_W.size());
+    const float zmin = config.ground_removal ? static_cast<float>(config.ground_height_m)
+                                             : -std::numeric_limits<float>::infinity();
+    kept.resize(filter_points_avx512(flat(points_W), points_W.size(), zmin, kept.data()->data(), &first));
+  }
+#else
+  (void)level;
+#endif
   kept.reserve(points_W.size());
   const float zmin = static_cast<float>(config.ground_height_m);
-  for (const auto& p : points_W) {
+  for (size_t i = first; i < points_W.size(); ++i) {
+    const Eigen::Vector3f& p = points_W[i];
     if (!finite3(p)) continue;
     if (config.ground_removal && p.z() < zmin) continue;
     kept.push_back(p);

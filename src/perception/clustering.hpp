@@ -4,6 +4,7 @@
 #pragma once
 
 #include "core/geometry.hpp"
+#include "core/simd.hpp"
 
 #include <Eigen/Core>
 
@@ -38,8 +39,10 @@ enum class ClusteringBackend {
 
 // Ground removal, non-finite point removal and the voxel filter (shared by
 // both back ends, so they cluster the same cloud).
+// `level`: the vector level of the point filter (core/simd.hpp; every level
+// keeps the same points, bit for bit).
 std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W,
-                                        const ClusteringConfig& config);
+                                        const ClusteringConfig& config, SimdLevel level = simd_supported());
 
 // True if `backend` can run in this process; false with *error if not (the
 // PCL back end is a module loaded on first use: internal/pcl_clustering.hpp).

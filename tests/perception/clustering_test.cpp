@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -154,6 +156,56 @@ TEST_P(ClusteringTest, VoxelFilterReplacesCellsByCentroids) {
   const auto obs = cluster(c, Vec3::Zero(), cfg, GetParam());
   ASSERT_EQ(obs.size(), 1u);
   EXPECT_EQ(obs[0].points, 2);
+}
+
+// The point filter (finite, and z >= ground_height_m when ground removal
+// is on) at every vector level this CPU runs against the rule itself, point
+// by point: NaN and infinities in each coordinate, z exactly at the
+// threshold and the floats beside it, clouds of every length to 70 and one
+// of 20,000; with and without ground removal and the voxel filter.
+TEST(Preprocess, EveryVectorLevelKeepsThePointsTheRuleKeeps) {
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  ClusteringConfig removal;
+  const float z0 = static_cast<float>(removal.ground_height_m);
+  const float specials[] = {nan, inf, -inf, z0, std::nextafter(z0, 0.0f), std::nextafter(z0, 1.0f), -0.0f, 1e-40f};
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<float> U(-2.0f, 4.0f);
+  std::vector<Cloud> clouds;
+  for (int n = 0; n <= 70; ++n) {
+    Cloud c;
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3f p(U(rng), U(rng), U(rng));
+      if (rng() % 3 == 0) p[static_cast<Eigen::Index>(rng() % 3)] = specials[rng() % 8];
+      c.push_back(p);
+    }
+    clouds.push_back(c);
+  }
+  Cloud big;
+  for (int i = 0; i < 20000; ++i) big.emplace_back(U(rng), U(rng), i % 7 == 0 ? specials[rng() % 8] : U(rng));
+  clouds.push_back(big);
+  for (bool ground_removal : {true, false}) {
+    for (double voxel : {0.0, 0.3}) {
+      ClusteringConfig cfg;
+      cfg.ground_removal = ground_removal;
+      cfg.voxel_m = voxel;
+      for (const Cloud& c : clouds) {
+        Cloud want;
+        for (const auto& p : c) {
+          if (std::isfinite(p.x()) && std::isfinite(p.y()) && std::isfinite(p.z()) && !(ground_removal && p.z() < z0)) {
+            want.push_back(p);
+          }
+        }
+        if (voxel > 0.0) want = preprocess(want, cfg, SimdLevel::kBaseline);
+        for (SimdLevel level : {SimdLevel::kBaseline, SimdLevel::kAvx2, SimdLevel::kAvx512}) {
+          if (simd_clamp(level) != level) continue;
+          const Cloud got = preprocess(c, cfg, level);
+          ASSERT_EQ(got.size(), want.size()) << simd_name(level) << ", " << c.size() << " points";
+          EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(Eigen::Vector3f)), 0)
+              << simd_name(level) << ", " << c.size() << " points";
+        }
+      }
+    }
+  }
 }
 
 // The voxel filter against a slow obvious reference: std::floor of p / voxel
