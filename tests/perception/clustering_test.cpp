@@ -200,7 +200,7 @@ TEST(Preprocess, EveryVectorLevelKeepsThePointsTheRuleKeeps) {
           if (simd_clamp(level) != level) continue;
           const Cloud got = preprocess(c, cfg, level);
           ASSERT_EQ(got.size(), want.size()) << simd_name(level) << ", " << c.size() << " points";
-          EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(Eigen::Vector3f)), 0)
+          EXPECT_TRUE(got.empty() || std::memcmp(got.data(), want.data(), got.size() * sizeof(Eigen::Vector3f)) == 0)
               << simd_name(level) << ", " << c.size() << " points";
         }
       }
