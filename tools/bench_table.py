@@ -11,7 +11,8 @@ an MPC tick; a PID cascade step; a Bullet physics step. Then `apfsim run`
 (rendering off, one thread each) on S1-S4 with modified and conventional:
 real-time factor and perception ms per scan (the median, the target's
 measure, and the mean) from summary.json against the issue's targets (100x,
-0.8 ms); `apfsim batch` of 8 random forests with
+0.8 ms), and S4 again at the vector levels below the CPU's (APFSIM_SIMD,
+core/simd.hpp), its log.csv compared with the first run's; `apfsim batch` of 8 random forests with
 --jobs 1 and 2 (runs per hour and their ratio, target 1.8x on 2 cores); the
 peak resident memory of a 10,000 s obstacle-free mission (target 200 MB).
 """
@@ -44,8 +45,8 @@ def fmt_t(s):
     return f"{s * 1e3:.3f} ms" if s >= 1e-4 else f"{s * 1e6:.2f} µs"
 
 
-def run_cli(apfsim, *args):
-    return subprocess.run([str(apfsim), *map(str, args)], capture_output=True, text=True, check=True)
+def run_cli(apfsim, *args, env=None):
+    return subprocess.run([str(apfsim), *map(str, args)], capture_output=True, text=True, check=True, env=env)
 
 
 def long_mission(path):
@@ -111,6 +112,23 @@ def main():
                 rtf, pms, med = s["real_time_factor"], s["perception_ms_per_scan"], s["perception_ms_per_scan_median"]
                 print(f"| {sc} {m} | {s['status']} | {rtf:.0f}x | {rtf / 100:.2f} | {med:.2f} | {0.8 / med:.2f} "
                       f"| {pms:.2f} |")
+
+        # The same S4 runs at the lower vector levels (APFSIM_SIMD), as on a
+        # CPU without AVX-512: same log.csv, other speed.
+        levels = {"avx512": ["baseline", "avx2"], "avx2": ["baseline"]}.get(vector_level(), [])
+        if levels:
+            print("\n| s4_maze at a lower vector level (APFSIM_SIMD) | real time | perception ms/scan, median "
+                  "| log.csv as at the CPU's level |")
+            print("|---|---:|---:|---|")
+        for level in levels:
+            for m in ("modified", "conventional"):
+                d = tmp / f"s4_maze-{m}-{level}"
+                run_cli(apfsim, "run", ROOT / "scenarios" / "s4_maze.yaml", "--method", m, "--out", d, "--no-render",
+                        env=dict(os.environ, APFSIM_SIMD=level))
+                s = json.loads((d / "summary.json").read_text())
+                same = (d / "log.csv").read_bytes() == (tmp / f"s4_maze-{m}" / "log.csv").read_bytes()
+                print(f"| {m}, {level} | {s['real_time_factor']:.0f}x | {s['perception_ms_per_scan_median']:.2f} "
+                      f"| {'identical' if same else 'DIFFERS'} |")
 
         print("\n| batch, random_forest seeds 1-8, modified and conventional (16 runs, --log-rate 10) | wall | runs per hour | vs --jobs 1 |")
         print("|---|---:|---:|---:|")

@@ -2,6 +2,7 @@
 
 #include "app/commands_internal.hpp"
 #include "app/batch.hpp"
+#include "core/simd.hpp"
 
 #include <fmt/format.h>
 
@@ -47,6 +48,14 @@ int run_apfsim(const std::vector<std::string>& args, const std::string& version)
   add_methods_verb(cli);
   add_merge_verb(cli);
   cli.before_command(install_signal_handlers);
+  // The vector level's override (core/simd.hpp), checked before any work.
+  if (const char* simd = std::getenv("APFSIM_SIMD"); simd != nullptr) {
+    SimdLevel level = SimdLevel::kBaseline;
+    if (!simd_from_name(simd, &level)) {
+      std::fprintf(stderr, "apfsim: APFSIM_SIMD: '%s' is not a vector level (baseline, avx2 or avx512)\n", simd);
+      return 2;
+    }
+  }
   return cli.run(args);
 }
 

@@ -9,6 +9,9 @@
 // has against the baseline (e.g. Lidar.EveryVectorLevelGivesTheBaselineScan).
 #pragma once
 
+#include <cstdlib>
+#include <string_view>
+
 namespace apfsim {
 
 enum class SimdLevel {
@@ -38,6 +41,30 @@ inline SimdLevel simd_supported() {
 inline SimdLevel simd_clamp(SimdLevel wanted) {
   const SimdLevel top = simd_supported();
   return static_cast<int>(wanted) <= static_cast<int>(top) ? wanted : top;
+}
+
+// The level named `name` ("baseline", "avx2" or "avx512"); false if it is
+// none of them.
+inline bool simd_from_name(const char* name, SimdLevel* level) {
+  const std::string_view n = name == nullptr ? std::string_view() : std::string_view(name);
+  if (n == "baseline") *level = SimdLevel::kBaseline;
+  else if (n == "avx2") *level = SimdLevel::kAvx2;
+  else if (n == "avx512") *level = SimdLevel::kAvx512;
+  else return false;
+  return true;
+}
+
+// The level the loops run at unless told otherwise: $APFSIM_SIMD (read once)
+// if it names a level, clamped to the CPU's best, else the CPU's best. For
+// measuring or checking the other levels on one machine; the results are
+// the same at every level. (`apfsim` refuses a value that names no level.)
+inline SimdLevel simd_default() {
+  static const SimdLevel level = [] {
+    SimdLevel wanted = SimdLevel::kBaseline;
+    if (simd_from_name(std::getenv("APFSIM_SIMD"), &wanted)) return simd_clamp(wanted);
+    return simd_supported();
+  }();
+  return level;
 }
 
 inline const char* simd_name(SimdLevel level) {

@@ -42,7 +42,7 @@ enum class ClusteringBackend {
 // `level`: the vector level of the point filter (core/simd.hpp; every level
 // keeps the same points, bit for bit).
 std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W,
-                                        const ClusteringConfig& config, SimdLevel level = simd_supported());
+                                        const ClusteringConfig& config, SimdLevel level = simd_default());
 
 // True if `backend` can run in this process; false with *error if not (the
 // PCL back end is a module loaded on first use: internal/pcl_clustering.hpp).

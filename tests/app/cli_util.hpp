@@ -41,10 +41,12 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-// Runs `apfsim ARGS` (ARGS may hold shell syntax) and captures its output.
-inline CliResult run_cli(const std::string& args) {
+// Runs `apfsim ARGS` (ARGS may hold shell syntax) and captures its output;
+// `env`: NAME=VALUE words set for it (empty: none).
+inline CliResult run_cli(const std::string& args, const std::string& env = "") {
   const std::string out = (tmp_root() / "stdout.txt").string(), err = (tmp_root() / "stderr.txt").string();
-  const std::string cmd = std::string(APFSIM_EXE) + " " + args + " >" + out + " 2>" + err;
+  const std::string cmd = (env.empty() ? "" : "env " + env + " ") + std::string(APFSIM_EXE) + " " + args + " >" + out +
+                          " 2>" + err;
   const int rc = std::system(cmd.c_str());
   CliResult r;
   r.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;

@@ -47,6 +47,29 @@ TEST(Cli, BadInputExitsTwoWithOneLineAndNoRunDirectory) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// APFSIM_SIMD picks a vector level (core/simd.hpp): a name that is none is
+// refused before any work, one line, exit 2; each level gives the same
+// log.csv byte for byte (levels above the CPU's run the CPU's best).
+TEST(Cli, ApfsimSimdPicksALevelAndTheLogIsTheSameAtEvery) {
+  const std::string dir = fresh_dir("simd");
+  const std::string s1 = test::source_path("scenarios/s1_wall.yaml");
+  const auto bad = test::run_cli("run " + s1 + " --out " + dir, "APFSIM_SIMD=sse9");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "apfsim: APFSIM_SIMD: 'sse9' is not a vector level (baseline, avx2 or avx512)\n");
+  EXPECT_FALSE(fs::exists(dir));
+  std::string first;
+  for (const char* level : {"baseline", "avx2", "avx512"}) {
+    const std::string d = dir + "_" + level;
+    const auto r = test::run_cli("run " + s1 + " --no-render --set time_limit=8 --out " + d,
+                                 std::string("APFSIM_SIMD=") + level);
+    ASSERT_EQ(r.code, 0) << level << ": " << r.err;
+    const std::string log = test::slurp(fs::path(d) / "log.csv");
+    EXPECT_GT(log.size(), 1000u);
+    if (first.empty()) first = log;
+    EXPECT_TRUE(log == first) << level;
+  }
+}
+
 TEST(Cli, RunWritesSummaryLogResolvedScenarioAndImages) {
   const std::string dir = fresh_dir("run");
   const auto r = run("run " + test::source_path("tests/app/scenarios/free_3d.yaml") + " --out " + dir +

@@ -79,7 +79,7 @@ class EmbreeRayCaster final : public RayCaster {
   size_t last_cast_skipped() const { return last_skipped_; }
   void set_layout(int rays_per_column) override { rays_per_column_ = rays_per_column < 1 ? 1 : rays_per_column; }
   // The vector level the packet mode's own arithmetic (each packet's rays,
-  // its lanes' hits) runs at: the CPU's best by default. Every level gives
+  // its lanes' hits) runs at: simd_default() unless set. Every level gives
   // the same hits bit for bit (core/simd.hpp). Returns the level set: the
   // one asked for, or the CPU's best if that is lower.
   SimdLevel set_simd(SimdLevel level);
@@ -95,7 +95,7 @@ class EmbreeRayCaster final : public RayCaster {
   Mode mode_;
   int rays_per_column_ = 1;
   size_t last_skipped_ = 0;
-  SimdLevel simd_ = simd_supported();
+  SimdLevel simd_ = simd_default();
 };
 
 }  // namespace apfsim::sim

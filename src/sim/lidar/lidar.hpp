@@ -45,10 +45,11 @@ class Lidar {
   LidarScan scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng = nullptr);
 
   // The vector level of the scan's own loops (the returns and their
-  // points): the CPU's best by default; every level gives the same scan bit
-  // for bit (core/simd.hpp). Only AVX-512F has its own build here: AVX2
-  // runs the baseline's SSE2 loops. Returns the level set (the one asked
-  // for, or the CPU's best if that is lower). The caster has its own.
+  // points): simd_default() unless set (the CPU's best, or $APFSIM_SIMD);
+  // every level gives the same scan bit for bit (core/simd.hpp). Only
+  // AVX-512F has its own build here: AVX2 runs the baseline's SSE2 loops.
+  // Returns the level set (the one asked for, or the CPU's best if that is
+  // lower). The caster has its own.
   SimdLevel set_simd(SimdLevel level);
   SimdLevel simd() const { return simd_; }
 
@@ -59,7 +60,7 @@ class Lidar {
   RayHits hits_;  // scratch
   std::vector<std::uint32_t> returns_;  // scratch: the rays with a return
   std::vector<double> noisy_range_;     // scratch: their noisy ranges [m]
-  SimdLevel simd_ = simd_supported();
+  SimdLevel simd_ = simd_default();
 };
 
 }  // namespace apfsim::sim
