@@ -355,6 +355,17 @@ TEST(Lidar, ScanKeepsExactlyTheReturnsInRangeInRayOrder) {
   EXPECT_GT(misses, 5000);
 }
 
+// 7 channels over 24 x 200 deg at 0.3 deg, 30 m.
+LidarConfig seven_channels() {
+  LidarConfig c;
+  c.range_max_m = 30.0;
+  c.channels = 7;
+  c.fov_v_deg = 24.0;
+  c.fov_h_deg = 200.0;
+  c.azimuth_step_deg = 0.3;
+  return c;
+}
+
 // The scan's returns against the slow obvious loop over the caster's hits
 // (see above), for a pattern of 7 channels over a partial FOV: the column
 // and channel Lidar::scan derives from a ray's index, for a channel count
@@ -363,12 +374,7 @@ TEST(Lidar, ScanOfSevenChannelsKeepsEveryReturnWithItsRing) {
   WorldGeometry g;
   g.ground = true;
   g.obstacles.push_back(box(Vec3(1.0, 30.0, 6.0), pose(Vec3(10.5, 0, 3.0))));
-  LidarConfig c;
-  c.range_max_m = 30.0;
-  c.channels = 7;
-  c.fov_v_deg = 24.0;
-  c.fov_h_deg = 200.0;
-  c.azimuth_step_deg = 0.3;
+  const LidarConfig c = seven_channels();
   auto caster = std::make_shared<EmbreeRayCaster>(g);
   Lidar lidar(c, caster);
   const Vec3 o(0.5, -1.0, 2.0);
@@ -407,12 +413,7 @@ TEST(Lidar, EveryVectorLevelGivesTheBaselineScan) {
   if (simd_supported() == SimdLevel::kBaseline) GTEST_SKIP() << "this CPU has no vector level beyond the baseline";
   const WorldGeometry g = testing::mixed_world(7);
   LidarConfig vlp16;
-  LidarConfig seven;
-  seven.range_max_m = 30.0;
-  seven.channels = 7;
-  seven.fov_v_deg = 24.0;
-  seven.fov_h_deg = 200.0;
-  seven.azimuth_step_deg = 0.3;
+  const LidarConfig seven = seven_channels();
   LidarConfig many = vlp16;  // more channels than a register of factors holds
   many.channels = 40;
   many.fov_v_deg = 40.0;
