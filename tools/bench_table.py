@@ -75,7 +75,8 @@ def main():
     apfsim = build / "apfsim"
     rows = []
     print(f"apfsim benchmark table ({os.cpu_count()} cores, {time.strftime('%Y-%m-%d')}; tools/bench.sh)\n")
-    print(f"Vector level of apfsim's own hot loops (LiDAR, Embree packets, point filter): {vector_level()} (core/simd.hpp picks it by cpuid; every level "
+    print("Vector level of apfsim's own hot loops (LiDAR, Embree packets, point filter): "
+          f"{vector_level()} (core/simd.hpp picks it by cpuid; every level "
           "gives the same results bit for bit).\n")
 
     p = gbench(build / "tests/perception/bench_perception", "BM_ScanBullet/1|BM_ScanEmbree/2|BM_Cluster(Pcl|Fast)/0")

@@ -654,7 +654,8 @@ APFSIM_TARGET_AVX512 size_t filter_points_avx512(const float* in, size_t n, floa
       finite |= static_cast<std::uint64_t>(_mm512_cmp_ps_mask(_mm512_sub_ps(v[j], v[j]), zero, _CMP_EQ_OQ)) << (16 * j);
       below |= static_cast<std::uint64_t>(_mm512_cmp_ps_mask(v[j], lo, _CMP_LT_OQ)) << (16 * j);
     }
-    const std::uint64_t keep = _pext_u64(finite & (finite >> 1) & (finite >> 2), kFirst) & ~_pext_u64(below >> 2, kFirst);
+    const std::uint64_t all_finite = finite & (finite >> 1) & (finite >> 2);
+    const std::uint64_t keep = _pext_u64(all_finite, kFirst) & ~_pext_u64(below >> 2, kFirst);
     const std::uint64_t floats = _pdep_u64(keep, kFirst) * 7;  // the three bits of every kept point
     float* o = out + 3 * kept;
     for (int j = 0; j < 3; ++j) {

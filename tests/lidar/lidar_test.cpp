@@ -507,11 +507,11 @@ void returns_are_the_hits_in_zero_to(double range_max, unsigned hit_one_in) {
     if (lidar.set_simd(level) != level) continue;
     const LidarScan scan = lidar.scan(Vec3(1, 2, 3), R);
     ASSERT_EQ(scan.points_W_m.size(), base.points_W_m.size());
-    EXPECT_EQ(std::memcmp(scan.points_W_m.data(), base.points_W_m.data(), scan.points_W_m.size() * sizeof(Eigen::Vector3f)), 0)
-        << simd_name(level);
+    EXPECT_TRUE(same_bits(scan.points_W_m, base.points_W_m)) << simd_name(level);
     ASSERT_EQ(scan.range_m.size(), want.size()) << simd_name(level);
     for (size_t k = 0; k < want.size(); ++k) {
-      ASSERT_EQ(std::memcmp(&scan.range_m[k], &hits.range_m[want[k]], sizeof(float)), 0) << simd_name(level) << " " << k;
+      ASSERT_EQ(std::memcmp(&scan.range_m[k], &hits.range_m[want[k]], sizeof(float)), 0)
+          << simd_name(level) << " " << k;
       ASSERT_EQ(scan.object[k], hits.object[want[k]]) << simd_name(level) << " " << k;
       ASSERT_EQ(scan.ring[k], want[k] % 16) << simd_name(level) << " " << k;
     }

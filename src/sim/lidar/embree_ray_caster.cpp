@@ -358,8 +358,8 @@ struct LaneHits {
 // left as they are (a cast only writes tfar and hit). kFull: cnt is 16 (no
 // lane is off).
 template <bool kFull, class DirOf>
-APFSIM_INLINE_ALWAYS void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir_of, int* valid, RTCRayHit16* p,
-                 LaneHits* lanes) {
+APFSIM_INLINE_ALWAYS void fill_packet(const CastJob& job, const DirectionsF& d, size_t cnt, DirOf dir_of, int* valid,
+                                      RTCRayHit16* p, LaneHits* lanes) {
   const float inf = std::numeric_limits<float>::infinity();
   for (size_t k = 0; k < 16; ++k) {
     const bool on = kFull || k < cnt;
@@ -395,8 +395,8 @@ APFSIM_INLINE_ALWAYS bool may_meet(const embree_rays::CullBox* box, const RTCRay
 // packet as it is.
 // Lane k's direction is d[dir_of(k)].
 template <bool kFull = false, class RayOf, class DirOf>
-APFSIM_INLINE_ALWAYS void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt, RayOf ray_of,
-                const DirectionsF& d, DirOf dir_of, RTCRayHit16* p, int* valid) {
+APFSIM_INLINE_ALWAYS void cast_lanes(const EmbreeLayer& fixed, const EmbreeLayer* moving, CastJob* job, size_t cnt,
+                                     RayOf ray_of, const DirectionsF& d, DirOf dir_of, RTCRayHit16* p, int* valid) {
   LaneHits lanes;
   fill_packet<kFull>(*job, d, cnt, dir_of, valid, p, &lanes);
   if (may_meet(job->fixed_cull, *p, cnt)) {
@@ -466,8 +466,8 @@ void EmbreeRayCaster::Impl::cast_stream(CastJob* job) {
 
 namespace {
 
-// cast_packet16 at every SIMD level: the same operations, built for each
-// (packet16_at), inlined whole into each level's function.
+// cast_packet16 at every SIMD level: the same operations, inlined whole
+// into each level's function (packet16_baseline, _avx2, _avx512).
 APFSIM_INLINE_ALWAYS void packet16_body(const EmbreeLayer& fixed, const EmbreeLayer* with_moving, CastJob* job) {
   const size_t n = job->n;
   alignas(64) RTCRayHit16 p;  // rtcIntersect16 needs 64-byte aligned packets and masks

@@ -211,7 +211,9 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
     if (near_rays) {
       const __m512i rel = _mm512_castsi256_si512(_mm256_sub_epi32(ray, _mm256_set1_epi32(static_cast<int>(i0))));
       object = _mm512_castsi512_si256(_mm512_permutexvar_epi32(rel, _mm512_loadu_si512(w.object + i0)));
-      if (w.noisy_range == nullptr) r_f = _mm512_castps512_ps256(_mm512_permutexvar_ps(rel, _mm512_loadu_ps(w.range + i0)));
+      if (w.noisy_range == nullptr) {
+        r_f = _mm512_castps512_ps256(_mm512_permutexvar_ps(rel, _mm512_loadu_ps(w.range + i0)));
+      }
     } else {
       object = _mm256_i32gather_epi32(w.object, ray, 4);
       if (w.noisy_range == nullptr) r_f = _mm256_i32gather_ps(w.range, ray, 4);
