@@ -30,9 +30,9 @@ endif()
 
 set(APFSIM_WARNINGS -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
 # No fused multiply-add contraction anywhere: the functions built for
-# several CPUs (target_clones, e.g. the LiDAR's packet fill) must give the
-# baseline x86-64 build's results bit for bit, and AVX-512F carries its own
-# FMA instructions.
+# several vector levels (core/simd.hpp, e.g. the Embree packets' fill) must
+# give the baseline x86-64 build's results bit for bit, and AVX-512F carries
+# its own FMA instructions.
 add_compile_options(-ffp-contract=off)
 if(APFSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

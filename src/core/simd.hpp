@@ -1,7 +1,8 @@
 // The vector instruction sets a few hot loops are built for, beside the
 // baseline x86-64 (SSE2) build, and which one a CPU runs.
 //
-// A loop built for several levels (the LiDAR's packet fill and its points)
+// A loop built for several levels (the Embree packets' fill, the LiDAR's
+// returns and points, the clustering's point filter)
 // does the same IEEE operations in the same order at every level: the
 // project builds with -ffp-contract=off (no fused multiply-add, which
 // AVX-512F carries), and no level reassociates a sum. Every level gives

@@ -631,8 +631,6 @@ std::vector<PerceivedObstacle> summaries(const std::vector<Eigen::Vector3f>& poi
   return out;
 }
 
-// euclidean_clusters' checks: false if it gives no clusters; else the
-// tolerance and point bounds as the back ends take them.
 #if APFSIM_HAS_SIMD_LEVELS
 APFSIM_AVX512_WARNINGS_OFF
 // preprocess's point filter with AVX-512F, 16 points (48 floats) a step,
@@ -671,6 +669,8 @@ APFSIM_TARGET_AVX512 size_t filter_points_avx512(const float* in, size_t n, floa
 APFSIM_AVX512_WARNINGS_ON
 #endif
 
+// euclidean_clusters' checks: false if it gives no clusters; else the
+// tolerance and point bounds as the back ends take them.
 bool cluster_arguments(const std::vector<Eigen::Vector3f>& points, double tolerance_m, int min_points, int max_points,
                        float* tol_f, unsigned* min_p, unsigned* max_p) {
   *tol_f = static_cast<float>(tolerance_m);
@@ -684,6 +684,9 @@ bool cluster_arguments(const std::vector<Eigen::Vector3f>& points, double tolera
 
 std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& points_W, const ClusteringConfig& config,
                                         SimdLevel level) {
+  // A finite point is kept unless its z < zmin (no finite z is below -inf).
+  const float zmin =
+      config.ground_removal ? static_cast<float>(config.ground_height_m) : -std::numeric_limits<float>::infinity();
   std::vector<Eigen::Vector3f> kept;
   size_t first = 0;  // the points the vector loop has read
 #if APFSIM_HAS_SIMD_LEVELS
@@ -691,20 +694,15 @@ std::vector<Eigen::Vector3f> preprocess(const std::vector<Eigen::Vector3f>& poin
     // Vector3f's constructor leaves the coordinates as they are: the
     // resize writes nothing.
     kept.resize(points_W.size());
-    const float zmin = config.ground_removal ? static_cast<float>(config.ground_height_m)
-                                             : -std::numeric_limits<float>::infinity();
     kept.resize(filter_points_avx512(flat(points_W), points_W.size(), zmin, kept.data()->data(), &first));
   }
 #else
   (void)level;
 #endif
   kept.reserve(points_W.size());
-  const float zmin = static_cast<float>(config.ground_height_m);
   for (size_t i = first; i < points_W.size(); ++i) {
     const Eigen::Vector3f& p = points_W[i];
-    if (!finite3(p)) continue;
-    if (config.ground_removal && p.z() < zmin) continue;
-    kept.push_back(p);
+    if (finite3(p) && !(p.z() < zmin)) kept.push_back(p);
   }
   if (!(config.voxel_m > 0.0) || !std::isfinite(config.voxel_m) || kept.empty()) return kept;
 

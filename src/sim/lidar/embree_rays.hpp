@@ -79,8 +79,8 @@ CullBox cull_box(const float lo[3], const float hi[3], const float origin[3], fl
 // Embree takes them), can meet the box: false only if it surely does not.
 // A slab test in float; its rounding (relative 1e-7 of t) is far inside the
 // box's margin, and a NaN (d = 0 on a slab's face) leaves the axis open.
-APFSIM_INLINE_ALWAYS bool segment_may_meet(const CullBox& b, float ox, float oy, float oz, float dx, float dy, float dz,
-                             float tfar) {
+APFSIM_INLINE_ALWAYS bool segment_may_meet(const CullBox& b, float ox, float oy, float oz, float dx, float dy,
+                                           float dz, float tfar) {
   const float o[3] = {ox, oy, oz}, d[3] = {dx, dy, dz};
   float t0 = 0.0f, t1 = tfar;
   for (int a = 0; a < 3; ++a) {

@@ -31,13 +31,14 @@ struct ReturnWriter {
   float* range_out;
   int* object_out;
 
+  // Ray i's column, floor((i + 0.5) / channels), exact for fewer than 2^51
+  // rays (the quotient is at least 0.5 / channels from an integer).
+  size_t column(std::uint32_t i) const { return static_cast<size_t>((static_cast<double>(i) + 0.5) * per_channel); }
   // Writes return k's ring, range and object (all but its point) and
   // returns its range [m], with its ray's column and channel in *col, *ch.
-  // The column is floor((ray + 0.5) / channels), exact for fewer than 2^51
-  // rays (the quotient is at least 0.5 / channels from an integer).
   double head(size_t k, size_t* col, size_t* ch) const {
     const std::uint32_t i = ray[k];
-    *col = static_cast<size_t>((static_cast<double>(i) + 0.5) * per_channel);
+    *col = column(i);
     *ch = i - *col * channels;
     const double r = noisy_range ? noisy_range[k] : static_cast<double>(range[i]);
     ring[k] = static_cast<std::uint16_t>(*ch);
@@ -79,6 +80,17 @@ struct ReturnWriter {
 #endif
 };
 
+// returns_without_noise's rays from..n-1, one at a time, after the kept
+// returns before them: every ray is written, the count advances by the test.
+size_t returns_one_by_one(const float* range, const int* object, size_t from, size_t n, double range_max,
+                          std::uint32_t* ret, size_t kept) {
+  for (size_t i = from; i < n; ++i) {
+    ret[kept] = static_cast<std::uint32_t>(i);
+    kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
+  }
+  return kept;
+}
+
 // The rays i < n with a return (a hit, its range in (0, range_max]) into
 // ret, in ray order; returns their count. ret has room for n + 16: every
 // step writes whole, the count advances by the rays kept. With SSE2, four
@@ -105,11 +117,7 @@ size_t returns_without_noise(const float* range, const int* object, size_t n, do
     kept += static_cast<size_t>((0x4332322132212110ull >> (4 * m)) & 0xF);  // m's bits set
   }
 #endif
-  for (; i < n; ++i) {
-    ret[kept] = static_cast<std::uint32_t>(i);
-    kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
-  }
-  return kept;
+  return returns_one_by_one(range, object, i, n, range_max, ret, kept);
 }
 
 #if APFSIM_HAS_SIMD_LEVELS
@@ -136,11 +144,7 @@ APFSIM_TARGET_AVX512 size_t returns_without_noise_avx512(const float* range, con
     _mm512_storeu_si512(ret + kept, _mm512_maskz_compress_epi32(m, idx));
     kept += static_cast<size_t>(__builtin_popcount(m));
   }
-  for (; i < n; ++i) {
-    ret[kept] = static_cast<std::uint32_t>(i);
-    kept += static_cast<size_t>(static_cast<int>(object[i] != kNoHit) & static_cast<int>(in_range(range[i], range_max)));
-  }
-  return kept;
+  return returns_one_by_one(range, object, i, n, range_max, ret, kept);
 }
 
 // Eight points' x, y and z (xyz[0..2]) as the 24 floats of eight Vector3f
@@ -195,33 +199,27 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
   }
   const __m512d cos_el[2] = {_mm512_load_pd(el[0]), _mm512_load_pd(el[0] + 8)};
   const __m512d sin_el[2] = {_mm512_load_pd(el[1]), _mm512_load_pd(el[1] + 8)};
-  auto column_of = [&](std::uint32_t i) {
-    return static_cast<size_t>((static_cast<double>(i) + 0.5) * w.per_channel);
-  };
   size_t k = 0;
   for (; k + 8 <= kept; k += 8) {
     const __m256i ray = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w.ray + k));
     const __m256i col = _mm512_cvttpd_epi32(_mm512_mul_pd(_mm512_add_pd(_mm512_cvtepi32_pd(ray), half), per_channel));
     const __m256i ch = _mm256_sub_epi32(ray, _mm256_mullo_epi32(col, channels));
     const std::uint32_t i0 = w.ray[k], i7 = w.ray[k + 7];
+    // The rays' hits: a permute of the 16 rays from i0 where the eight lie
+    // within them, else gathers.
+    const bool near_rays = i7 - i0 < 16 && i0 + 16 <= rays;
+    const __m512i rel = _mm512_castsi256_si512(_mm256_sub_epi32(ray, _mm256_set1_epi32(static_cast<int>(i0))));
+    const __m256i object =
+        near_rays ? _mm512_castsi512_si256(_mm512_permutexvar_epi32(rel, _mm512_loadu_si512(w.object + i0)))
+                  : _mm256_i32gather_epi32(w.object, ray, 4);
     __m512d r;
     __m256 r_f;
-    __m256i object;
-    const bool near_rays = i7 - i0 < 16 && i0 + 16 <= rays;
-    if (near_rays) {
-      const __m512i rel = _mm512_castsi256_si512(_mm256_sub_epi32(ray, _mm256_set1_epi32(static_cast<int>(i0))));
-      object = _mm512_castsi512_si256(_mm512_permutexvar_epi32(rel, _mm512_loadu_si512(w.object + i0)));
-      if (w.noisy_range == nullptr) {
-        r_f = _mm512_castps512_ps256(_mm512_permutexvar_ps(rel, _mm512_loadu_ps(w.range + i0)));
-      }
-    } else {
-      object = _mm256_i32gather_epi32(w.object, ray, 4);
-      if (w.noisy_range == nullptr) r_f = _mm256_i32gather_ps(w.range, ray, 4);
-    }
     if (w.noisy_range != nullptr) {
       r = _mm512_loadu_pd(w.noisy_range + k);
       r_f = _mm512_cvtpd_ps(r);
     } else {
+      r_f = near_rays ? _mm512_castps512_ps256(_mm512_permutexvar_ps(rel, _mm512_loadu_ps(w.range + i0)))
+                      : _mm256_i32gather_ps(w.range, ray, 4);
       r = _mm512_cvtps_pd(r_f);
     }
     _mm_storeu_si128(reinterpret_cast<__m128i*>(w.ring + k),
@@ -237,7 +235,7 @@ APFSIM_TARGET_AVX512 size_t points_avx512(const ReturnWriter& w, size_t kept, si
       ce = _mm512_i32gather_pd(ch, w.cos_el, 8);
       se = _mm512_i32gather_pd(ch, w.sin_el, 8);
     }
-    azimuth_factors_avx512(w, col, column_of(i0), column_of(i7), columns, &ca, &sa);
+    azimuth_factors_avx512(w, col, w.column(i0), w.column(i7), columns, &ca, &sa);
     const __m512d d[3] = {_mm512_mul_pd(ce, ca), _mm512_mul_pd(ce, sa), se};
     __m256 xyz[3];
     for (int row = 0; row < 3; ++row) {
@@ -280,7 +278,7 @@ void Lidar::scan(const Vec3& p_W_m, const Mat3& R_WS, std::mt19937_64* rng, Lida
 
   // Pass 1: the rays with a return, in ray order. Without noise,
   // branch-free: every ray is written and the count advances by the test
-  // (one spare slot). With noise, a draw for every ray that hit, in ray
+  // (16 spare slots: a vector step writes whole). With noise, a draw for every ray that hit, in ray
   // order, and the noisy range kept beside the ray.
   returns_.resize(n + 16);
   std::uint32_t* ret = returns_.data();
